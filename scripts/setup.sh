@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs every build, test and run dependency from Debian bookworm's packages. Safe to run twice.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools   # Fast DDS 2.9, its IDL generator and CLI
+  libeigen3-dev
+  libsimbody-dev                                             # Simbody 3.7 (physics)
+  liburdfdom-dev                                             # URDF parser
+  libgtest-dev libgmock-dev libbenchmark-dev                 # tests and benchmarks
+  libyaml-cpp-dev libcli11-dev                               # scenario files, command lines
+  python3 python3-matplotlib python3-numpy python3-yaml      # analysis and figures
+  valgrind                                                   # instruction counts (callgrind)
+)
+
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+
+echo "setup: apt-get update, then installing ${#packages[@]} packages (already installed ones are kept)"
+"${sudo_cmd[@]}" apt-get update -qq
+DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${packages[@]}" >/dev/null
+echo "setup: done"
