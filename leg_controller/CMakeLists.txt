@@ -1,1 +1,13 @@
-# filled below
+# One leg's neural circuit and its learner (no DDS): the library the leg_controller process runs.
+add_library(neuroloco_leg
+  src/controller_params.cpp
+  src/cpg.cpp
+  src/pcpg.cpp
+  src/psn.cpp
+  src/motor_neurons.cpp
+  src/forward_model.cpp
+  src/dual_rate_learner.cpp
+  src/leg_circuit.cpp
+)
+target_include_directories(neuroloco_leg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(neuroloco_leg PUBLIC neuroloco_common PRIVATE neuroloco_warnings)

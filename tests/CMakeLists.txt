@@ -12,3 +12,14 @@ endfunction()
 neuroloco_test(test_common
   SOURCES common/test_params.cpp common/test_vrn.cpp
   LIBS neuroloco_common)
+
+add_subdirectory(simulator)
+
+neuroloco_test(test_leg_controller
+  SOURCES leg_controller/test_cpg.cpp leg_controller/test_pcpg.cpp leg_controller/test_psn.cpp
+          leg_controller/test_learning.cpp leg_controller/test_leg_circuit.cpp leg_controller/test_controller_params.cpp
+  LIBS neuroloco_leg)
+
+neuroloco_test(test_body_reflex
+  SOURCES body_reflex/test_attitude_reflex.cpp
+  LIBS neuroloco_reflex)

@@ -1,0 +1,89 @@
+#include "body_reflex/attitude_reflex.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace neuroloco {
+
+const ParamTable<ReflexParams>& reflex_param_table() {
+  using R = ReflexParams;
+  // The paper's weights (its Fig. 3c) are not in its text; these are ours, for the Laikago-like robot, and
+  // are documented in docs/neural-control.md.
+  static const ParamTable<R> table{
+      "reflex",
+      {
+          {"enabled", &R::enabled, 1, 0, 1, "bool", "attitude reflexes on"},
+          {"roll_gain", &R::roll_gain, 20.0, 0.0, 500.0, "1/rad", "w2r: roll into N2"},
+          {"pitch_gain", &R::pitch_gain, 20.0, 0.0, 500.0, "1/rad", "w2p: pitch into N2"},
+          {"roll_rate_gain", &R::roll_rate_gain, 0.5, 0.0, 50.0, "s/rad", "w1r: roll rate into N1"},
+          {"pitch_rate_gain", &R::pitch_rate_gain, 0.5, 0.0, 50.0, "s/rad", "w1p: pitch rate into N1"},
+          {"rate_retention", &R::rate_retention, 0.72, 0.0, 0.999, "1",
+           "N1 self-connection: low-pass of the derivative (0.72 = 50 ms at 60 Hz)"},
+          {"grf_gain", &R::grf_gain, 2.0, 0.0, 100.0, "1", "N3 = tanh(grf_gain GRF / grf_norm)"},
+          {"grf_norm", &R::grf_norm, 138.3, 1.0, 2000.0, "N", "GRF scale of N3 (half the robot's weight)"},
+          {"hip2_weight", &R::hip2_weight, 0.3, -5.0, 5.0, "1", "N4 output weight into hip2 (> 0: downhill leg back)"},
+          {"knee_weight", &R::knee_weight, 0.5, -5.0, 5.0, "1", "N5 output weight into the knee (> 0: downhill leg extends)"},
+      }};
+  return table;
+}
+
+LegReflex::LegReflex(const ReflexParams& p, int leg, double dt)
+    : p_(p), roll_sign_(kRollSign.at(static_cast<std::size_t>(leg))),
+      pitch_sign_(kPitchSign.at(static_cast<std::size_t>(leg))), dt_(dt) {}
+
+ReflexCommand LegReflex::step(double roll, double pitch, double grf) {
+  // VRN(N2, N3) ~ c N2 N3 from the input layer of step n-1. N4 and N5 are linear readouts of the VRN's linear
+  // output neuron, so they are one layer with it (no extra step). A positive gate means this leg's corner is
+  // low and the leg is loaded: extend it (hip2 back, knee extended).
+  gate_.step(n2_, n3_);
+  out_.hip2 = -p_.hip2_weight * gate_.output();
+  out_.knee = -p_.knee_weight * gate_.output();
+  // Input layer, from the sensors of step n and N1 of step n-1.
+  const double u = roll_sign_ * p_.roll_gain * roll + pitch_sign_ * p_.pitch_gain * pitch;
+  n2_ = std::tanh(u + n1_);
+  double du = 0;
+  if (has_prev_)
+    du = (roll_sign_ * p_.roll_rate_gain * (roll - prev_roll_) + pitch_sign_ * p_.pitch_rate_gain * (pitch - prev_pitch_)) / dt_;
+  a1_ = p_.rate_retention * a1_ + (1.0 - p_.rate_retention) * du;  // N1: recurrent leaky differencer
+  n1_ = std::tanh(a1_);
+  n3_ = std::tanh(p_.grf_gain * std::max(0.0, grf) / p_.grf_norm);
+  prev_roll_ = roll;
+  prev_pitch_ = pitch;
+  has_prev_ = true;
+  return out_;
+}
+
+static const ReflexParams& checked(const ReflexParams& p) {
+  reflex_param_table().check(p);
+  return p;
+}
+static double checked_dt(double dt) {
+  if (!(dt > 0 && dt <= 1.0))
+    throw ParamError("reflex: control period " + format_number(dt) + " s must lie in (0, 1] s");
+  return dt;
+}
+
+AttitudeReflex::AttitudeReflex(const ReflexParams& p, double dt)
+    : p_(checked(p)),
+      dt_(checked_dt(dt)),
+      legs_{LegReflex(p_, 0, dt_), LegReflex(p_, 1, dt_), LegReflex(p_, 2, dt_), LegReflex(p_, 3, dt_)} {}
+
+void AttitudeReflex::reset() {
+  legs_ = {LegReflex(p_, 0, dt_), LegReflex(p_, 1, dt_), LegReflex(p_, 2, dt_), LegReflex(p_, 3, dt_)};
+  rejected_ = 0;
+}
+
+std::array<ReflexCommand, 4> AttitudeReflex::step(const ReflexInput& in) {
+  std::array<ReflexCommand, 4> out{};
+  if (!p_.enabled) return out;
+  bool finite = std::isfinite(in.roll) && std::isfinite(in.pitch);
+  for (double f : in.grf) finite = finite && std::isfinite(f);
+  if (!finite) {
+    ++rejected_;
+    return out;
+  }
+  for (std::size_t i = 0; i < 4; ++i) out[i] = legs_[i].step(in.roll, in.pitch, in.grf[i]);
+  return out;
+}
+
+}  // namespace neuroloco

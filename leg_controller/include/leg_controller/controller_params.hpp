@@ -1,0 +1,53 @@
+// The parameters of one leg's neural circuit (identical for the four legs) and of the mapping from motor
+// neurons to joint angles (a property of the robot). Defaults are the paper's values (Table 1, Eqs. 1-5)
+// and, where the paper cites earlier work, the lab's published controllers
+// (see docs/neural-control.md). Declared once, in controller_params.cpp.
+#pragma once
+
+#include "common/params.hpp"
+
+namespace neuroloco {
+
+struct ControllerParams {
+  // CPG (Eq. 1)
+  double MI;           // modulatory input: w12 = MI + 0.18, w21 = -(MI + 0.18)
+  double w_self;       // w11 = w22
+  double w_cross;      // the 0.18 in w12 = MI + 0.18
+  double cpg_bias;     // B1 = B2
+  double cpg_init_o1;  // initial outputs (the in-phase start sets the same values on every leg)
+  double cpg_init_o2;
+  // PCPG (Eq. 2)
+  double beta;               // threshold on the CPG output
+  int pcpg_initial_steps;    // ramp length before the first phase of each kind has completed
+  // PSN and VRN (cited by the paper: ref. [16])
+  double d;       // PSN input: 0 or 1 swaps which CPG signal drives hip2 and which the knee
+  double psn_wp;  // PSN input weight from the PCPG outputs
+  double v;       // VRN speed input (amplitude of hip2 and knee signals)
+  // Motor neurons (Eq. 3)
+  double mn_bias_hip1, mn_bias_hip2, mn_bias_knee;
+  // Sensory feedback: F(n) = normalised, low-passed GRF
+  double grf_norm;     // force that counts as F = 1
+  double grf_lowpass;  // y(n) = (1 - grf_lowpass) x(n) + grf_lowpass y(n-1)
+  // Forward model (Eq. 4)
+  double alpha, rho;
+  // Dual-rate learner (Eq. 5)
+  double A_s, A_f, B_s, B_f, K, M;
+  double gamma2_offset;  // gamma2 = gamma1 + 0.005
+  double gamma_min;      // lower clamp on gamma1 (our addition: a negative gain reverses the feedback)
+  bool learning;         // false: use fixed_gamma instead of the learner (for comparison runs)
+  double fixed_gamma;
+};
+
+// Maps each motor neuron output mn in [-1, 1] to a joint set point (rad, the paper's joint signs:
+// hip1 + elevates, hip2 + forward, knee + flexion). The knee may have a floor: q = offset + gain *
+// max(mn, floor), so that the part of the cycle below the floor is a flat stance (floor -1 = off).
+struct JointMap {
+  double hip1_offset, hip1_gain;
+  double hip2_offset, hip2_gain;
+  double knee_offset, knee_gain, knee_floor;
+};
+
+const ParamTable<ControllerParams>& controller_param_table();  // section "controller"
+const ParamTable<JointMap>& joint_map_param_table();           // section "joint_map"
+
+}  // namespace neuroloco

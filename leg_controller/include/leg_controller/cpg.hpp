@@ -1,0 +1,30 @@
+// The central pattern generator of one leg: an SO(2)-type oscillator of two tanh neurons with local
+// ground-force feedback (paper Eq. 1, after Owaki et al.'s phase modulation).
+#pragma once
+
+#include "leg_controller/controller_params.hpp"
+
+namespace neuroloco {
+
+class Cpg {
+ public:
+  explicit Cpg(const ControllerParams& p);
+  Cpg(const ControllerParams& p, double o1, double o2);  // start from given outputs
+
+  // Eq. 1, one step:
+  //   a1(n+1) = w11 o1(n) + w12 o2(n) + B1 - gamma1 F(n) cos(a1(n))
+  //   a2(n+1) = w22 o2(n) + w21 o1(n) + B2 - gamma2 F(n) sin(a2(n))
+  //   o_i(n+1) = tanh(a_i(n+1))
+  void step(double gamma1, double gamma2, double F);
+
+  double o1() const { return o1_; }
+  double o2() const { return o2_; }
+  double a1() const { return a1_; }
+  double a2() const { return a2_; }
+
+ private:
+  double w11_, w12_, w21_, w22_, b1_, b2_;
+  double a1_, a2_, o1_, o2_;
+};
+
+}  // namespace neuroloco

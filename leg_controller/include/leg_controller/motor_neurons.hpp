@@ -1,0 +1,31 @@
+// The three motor neurons of one leg (paper Eq. 3) and the map from their outputs to joint set points.
+#pragma once
+
+#include <array>
+
+#include "leg_controller/controller_params.hpp"
+
+namespace neuroloco {
+
+enum Joint : int { kHip1 = 0, kHip2 = 1, kKnee = 2 };
+
+class MotorNeurons {
+ public:
+  explicit MotorNeurons(const ControllerParams& p) : bias_{p.mn_bias_hip1, p.mn_bias_hip2, p.mn_bias_knee} {}
+
+  // Eq. 3, o_i(n+1) = tanh(sum_j w_ij o_j(n) + B_i), with unit weights:
+  //   hip1 = tanh(B1);  hip2 = tanh(vrn_hip2 + reflex_hip2 + B2);  knee = tanh(vrn_knee + reflex_knee + B3)
+  void step(double vrn_hip2, double vrn_knee, double reflex_hip2, double reflex_knee);
+
+  const std::array<double, 3>& outputs() const { return o_; }
+  double knee() const { return o_[kKnee]; }
+
+ private:
+  std::array<double, 3> bias_;
+  std::array<double, 3> o_{};
+};
+
+// Joint set points (rad) from motor neuron outputs; see JointMap.
+std::array<double, 3> map_to_joints(const JointMap& m, const std::array<double, 3>& mn);
+
+}  // namespace neuroloco

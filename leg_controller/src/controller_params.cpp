@@ -1,0 +1,82 @@
+#include "leg_controller/controller_params.hpp"
+
+namespace neuroloco {
+
+const ParamTable<ControllerParams>& controller_param_table() {
+  using P = ControllerParams;
+  static const ParamTable<P> table{
+      "controller",
+      {
+          // CPG, Eq. 1
+          {"MI", &P::MI, 0.075, 0.02, 0.2, "1", "modulatory input; sets the CPG frequency (paper: 0.04-0.12)"},
+          {"w_self", &P::w_self, 1.4, 1.0, 2.0, "1", "CPG self-connection w11 = w22"},
+          {"w_cross", &P::w_cross, 0.18, 0.0, 1.0, "1", "CPG cross-connection offset: w12 = MI + w_cross = -w21"},
+          {"cpg_bias", &P::cpg_bias, 0.01, -0.5, 0.5, "1", "CPG biases B1 = B2"},
+          {"cpg_init_o1", &P::cpg_init_o1, 0.01, -1.0, 1.0, "1", "initial CPG output o1"},
+          {"cpg_init_o2", &P::cpg_init_o2, 0.01, -1.0, 1.0, "1", "initial CPG output o2"},
+          // PCPG, Eq. 2
+          {"beta", &P::beta, 0.64, -0.95, 0.95, "1", "PCPG threshold; sets the share of flexion vs extension"},
+          {"pcpg_initial_steps", &P::pcpg_initial_steps, 25, 1, 10000, "steps",
+           "PCPG ramp length until a phase of that kind has been measured"},
+          // PSN and VRN
+          {"d", &P::d, 1.0, 0.0, 1.0, "1", "PSN switch: 0 or 1 swaps the CPG signals of hip2 and knee"},
+          {"psn_wp", &P::psn_wp, 1.0, 0.0, 5.0, "1", "PSN weight from the PCPG outputs (AMOS 0.5, Lilibot 1.0)"},
+          {"v", &P::v, 0.08, 0.0, 0.5, "1", "VRN input; scales the hip2 and knee amplitude"},
+          // Motor neurons, Eq. 3
+          {"mn_bias_hip1", &P::mn_bias_hip1, 0.0, -2.0, 2.0, "1", "hip1 motor neuron bias B1"},
+          {"mn_bias_hip2", &P::mn_bias_hip2, -0.2, -2.0, 2.0, "1", "hip2 motor neuron bias B2"},
+          {"mn_bias_knee", &P::mn_bias_knee, -0.2, -2.0, 2.0, "1", "knee motor neuron bias B3"},
+          // Sensory feedback
+          {"grf_norm", &P::grf_norm, 138.3, 1.0, 2000.0, "N",
+           "GRF that counts as F = 1 (default: half the weight of the 28.2 kg robot)"},
+          {"grf_lowpass", &P::grf_lowpass, 0.4, 0.0, 0.99, "1", "low-pass retention of F: y = (1-r) x + r y_prev"},
+          // Forward model, Eq. 4
+          {"alpha", &P::alpha, 0.55, 0.0, 2.0, "1", "forward model amplitude of the expected GRF"},
+          {"rho", &P::rho, 0.99, 0.0, 1.0, "1", "forward model shaping factor"},
+          // Dual-rate learner, Eq. 5
+          {"A_s", &P::A_s, 0.993, 0.0, 0.99999, "1", "retention of the slow learner (needs A_s > A_f)"},
+          {"A_f", &P::A_f, 0.57, 0.0, 0.99999, "1", "retention of the fast learner"},
+          {"B_s", &P::B_s, 0.0002, 0.0, 0.1, "1", "learning rate of the slow learner (needs B_s < B_f)"},
+          {"B_f", &P::B_f, 0.002, 0.0, 0.1, "1", "learning rate of the fast learner"},
+          {"K", &P::K, 10.0, 0.0, 1000.0, "1", "global scale of the learned gain"},
+          {"M", &P::M, 0.08, 0.0, 2.0, "1", "baseline of the learned gain"},
+          {"gamma2_offset", &P::gamma2_offset, 0.005, 0.0, 0.5, "1", "gamma2 = gamma1 + gamma2_offset"},
+          {"gamma_min", &P::gamma_min, 0.0, 0.0, 2.0, "1",
+           "lower clamp on gamma1 (not in the paper: a negative gain would reverse the feedback)"},
+          {"learning", &P::learning, 1, 0, 1, "bool", "adapt gamma with the dual-rate learner (false: fixed_gamma)"},
+          {"fixed_gamma", &P::fixed_gamma, 0.15, 0.0, 2.0, "1", "gamma1 when learning is off"},
+      },
+      [](const P& p) {
+        // Eq. 5 requires a slow learner that retains more and learns less than the fast one.
+        if (!(p.A_s > p.A_f))
+          throw ParamError("controller.A_s = " + format_number(p.A_s) + " must be greater than controller.A_f = " +
+                           format_number(p.A_f) + " (the slow learner retains more)");
+        if (!(p.B_s < p.B_f))
+          throw ParamError("controller.B_s = " + format_number(p.B_s) + " must be less than controller.B_f = " +
+                           format_number(p.B_f) + " (the slow learner learns less)");
+        if (!(std::abs(p.beta) < 1.0))
+          throw ParamError("controller.beta = " + format_number(p.beta) + " must lie inside (-1, 1)");
+      }};
+  return table;
+}
+
+const ParamTable<JointMap>& joint_map_param_table() {
+  using J = JointMap;
+  // Defaults as the lab mapped the motor neurons on Laikago in V-REP (hip2 - 0.4 rad, knee + 0.5 rad, unit
+  // gains); a robot's parameter file overrides them.
+  static const ParamTable<J> table{
+      "joint_map",
+      {
+          {"hip1_offset", &J::hip1_offset, 0.0, -1.5, 1.5, "rad", "hip1 set point at motor neuron output 0"},
+          {"hip1_gain", &J::hip1_gain, 1.0, -3.0, 3.0, "rad", "hip1 set point per unit motor neuron output"},
+          {"hip2_offset", &J::hip2_offset, -0.4, -1.5, 1.5, "rad", "hip2 set point at motor neuron output 0"},
+          {"hip2_gain", &J::hip2_gain, 1.0, -3.0, 3.0, "rad", "hip2 set point per unit motor neuron output"},
+          {"knee_offset", &J::knee_offset, 0.5, -1.0, 3.0, "rad", "knee set point at motor neuron output 0"},
+          {"knee_gain", &J::knee_gain, 1.0, -3.0, 3.0, "rad", "knee set point per unit motor neuron output"},
+          {"knee_floor", &J::knee_floor, -1.0, -1.0, 1.0, "1",
+           "knee neuron outputs below this map to the same set point (flat stance); -1 = off"},
+      }};
+  return table;
+}
+
+}  // namespace neuroloco

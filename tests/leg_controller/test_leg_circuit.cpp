@@ -1,0 +1,148 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "leg_controller/cpg.hpp"
+#include "leg_controller/leg_circuit.hpp"
+#include "signal_tools.hpp"
+
+namespace neuroloco {
+namespace {
+
+const ControllerParams kP = controller_param_table().defaults();
+const JointMap kMap = joint_map_param_table().defaults();
+
+// 600 steps in the air (no load): joint set points stay bounded and repeat at the CPG's own period.
+TEST(LegCircuit, UnloadedSetPointsAreBoundedAndPeriodicAtTheCpgPeriod) {
+  for (double mi : {0.05, 0.075, 0.10}) {
+    ControllerParams p = kP;
+    p.MI = mi;
+    Cpg reference(p);
+    std::vector<double> ref_o1;
+    LegCircuit leg(p, kMap);
+    std::vector<double> hip2, knee;
+    for (int n = 0; n < 600; ++n) {
+      reference.step(0, 0, 0);
+      ref_o1.push_back(reference.o1());
+      const LegOutput out = leg.step({});
+      for (double q : out.q_cmd) ASSERT_TRUE(std::isfinite(q));
+      // Bounded by the motor neurons' range mapped through the joint map.
+      EXPECT_LE(std::abs(out.q_cmd[kHip2] - kMap.hip2_offset), std::abs(kMap.hip2_gain));
+      EXPECT_LE(std::abs(out.q_cmd[kKnee] - kMap.knee_offset), std::abs(kMap.knee_gain));
+      hip2.push_back(out.q_cmd[kHip2]);
+      knee.push_back(out.q_cmd[kKnee]);
+    }
+    const double cpg_period = test::mean_period(ref_o1, 2);
+    for (const auto* q : {&hip2, &knee}) {
+      // Crossings of the signal's own mid level, past the start-up transient.
+      const std::vector<double> tail(q->begin() + 150, q->end());
+      double lo = tail[0], hi = tail[0];
+      for (double x : tail) lo = std::min(lo, x), hi = std::max(hi, x);
+      EXPECT_GT(hi - lo, 0.1) << "the joint moves";
+      EXPECT_NEAR(test::mean_period(tail, 1, 0.5 * (lo + hi)), cpg_period, 0.02 * cpg_period) << "MI " << mi;
+    }
+  }
+}
+
+// While held, no feedback reaches the CPG and nothing is learned, whatever the foot feels.
+TEST(LegCircuit, HeldPhaseHasNoFeedbackAndNoLearning) {
+  LegCircuit loaded(kP, kMap), free(kP, kMap);
+  for (int n = 0; n < 200; ++n) {
+    LegInput in;
+    in.grf = 150;
+    const LegOutput a = loaded.step(in), b = free.step({});
+    EXPECT_EQ(a.o1, b.o1);
+    EXPECT_EQ(a.gamma1, 0.0);
+    EXPECT_EQ(a.k_fast, 0.0);
+    EXPECT_EQ(a.k_slow, 0.0);
+  }
+}
+
+// After the drop the learned gain starts at M, and the ground force feeds the CPG (Eq. 1).
+TEST(LegCircuit, RunningPhaseFeedsBackAndLearns) {
+  LegCircuit leg(kP, kMap);
+  LegInput in;
+  in.phase = RunPhase::kRunning;
+  in.grf = kP.grf_norm;
+  LegOutput first = leg.step(in);
+  EXPECT_DOUBLE_EQ(first.gamma1, kP.M);
+  EXPECT_DOUBLE_EQ(first.gamma2, kP.M + 0.005);
+  LegOutput out;
+  for (int n = 0; n < 100; ++n) out = leg.step(in);
+  EXPECT_NE(out.k_fast, 0.0);
+  EXPECT_GT(out.F, 0.99);  // the low-pass has settled on GRF / grf_norm = 1
+  EXPECT_NE(out.gamma1, kP.M);
+
+  ControllerParams fixed = kP;
+  fixed.learning = false;
+  LegCircuit f(fixed, kMap);
+  for (int n = 0; n < 100; ++n) out = f.step(in);
+  EXPECT_DOUBLE_EQ(out.gamma1, kP.fixed_gamma);
+  EXPECT_EQ(out.k_fast, 0.0);
+}
+
+// The reflex command enters the hip2 and knee motor neurons (Eq. 3) one step later.
+TEST(LegCircuit, ReflexShiftsHip2AndKneeMotorNeurons) {
+  LegCircuit plain(kP, kMap), reflexed(kP, kMap);
+  LegInput in;
+  in.reflex_hip2 = -0.3;
+  in.reflex_knee = 0.4;
+  for (int n = 0; n < 50; ++n) {
+    const LegOutput a = plain.step({}), b = reflexed.step(in);
+    EXPECT_EQ(a.mn[kHip1], b.mn[kHip1]);
+    EXPECT_LT(b.mn[kHip2], a.mn[kHip2]);
+    EXPECT_GT(b.mn[kKnee], a.mn[kKnee]);
+  }
+}
+
+TEST(LegCircuit, RejectsNonFiniteInputsWithoutThrowing) {
+  LegCircuit leg(kP, kMap);
+  LegInput in;
+  in.phase = RunPhase::kRunning;
+  in.grf = 100;
+  leg.step(in);
+  in.grf = std::numeric_limits<double>::quiet_NaN();
+  in.reflex_knee = std::numeric_limits<double>::infinity();
+  LegOutput out;
+  EXPECT_NO_THROW(out = leg.step(in));
+  EXPECT_EQ(out.rejected, 2u);
+  for (double q : out.q_cmd) EXPECT_TRUE(std::isfinite(q));
+  EXPECT_TRUE(std::isfinite(out.F));
+}
+
+TEST(LegCircuit, ResetReturnsToTheInitialState) {
+  LegCircuit leg(kP, kMap), fresh(kP, kMap);
+  LegInput in;
+  in.phase = RunPhase::kRunning;
+  in.grf = 120;
+  for (int n = 0; n < 333; ++n) leg.step(in);
+  leg.reset();
+  for (int n = 0; n < 100; ++n) {
+    const LegOutput a = leg.step(in), b = fresh.step(in);
+    EXPECT_EQ(a.q_cmd, b.q_cmd);
+    EXPECT_EQ(a.gamma1, b.gamma1);
+  }
+}
+
+TEST(LegCircuit, RefusesInvalidParameters) {
+  ControllerParams p = kP;
+  p.MI = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(LegCircuit(p, kMap), ParamError);
+  JointMap m = kMap;
+  m.knee_floor = 2;
+  EXPECT_THROW(LegCircuit(kP, m), ParamError);
+}
+
+// The knee floor makes the lower part of the knee's cycle one flat set point.
+TEST(JointMap, KneeFloorFlattensTheStancePart) {
+  JointMap m = kMap;
+  m.knee_floor = 0.0;
+  EXPECT_EQ(map_to_joints(m, {0, 0, -0.7})[kKnee], map_to_joints(m, {0, 0, -0.1})[kKnee]);
+  EXPECT_LT(map_to_joints(m, {0, 0, 0.0})[kKnee], map_to_joints(m, {0, 0, 0.5})[kKnee]);
+  EXPECT_EQ(map_to_joints(kMap, {0.1, 0.2, 0.3}), (std::array<double, 3>{0.1, -0.2, 0.8}));
+}
+
+}  // namespace
+}  // namespace neuroloco
