@@ -36,6 +36,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 add_subdirectory(common)
 add_subdirectory(leg_controller)
 add_subdirectory(body_reflex)
+add_subdirectory(simulator)
 
 if(NEUROLOCO_BUILD_TESTS)
   enable_testing()
