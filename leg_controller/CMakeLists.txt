@@ -11,3 +11,7 @@ add_library(neuroloco_leg
 )
 target_include_directories(neuroloco_leg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(neuroloco_leg PUBLIC neuroloco_common PRIVATE neuroloco_warnings)
+
+find_package(CLI11 REQUIRED)
+add_executable(leg_open_loop open_loop_main.cpp)
+target_link_libraries(leg_open_loop PRIVATE neuroloco_leg CLI11::CLI11 neuroloco_warnings)

@@ -73,7 +73,14 @@ TEST(LegCircuit, RunningPhaseFeedsBackAndLearns) {
   for (int n = 0; n < 100; ++n) out = leg.step(in);
   EXPECT_NE(out.k_fast, 0.0);
   EXPECT_GT(out.F, 0.99);  // the low-pass has settled on GRF / grf_norm = 1
-  EXPECT_NE(out.gamma1, kP.M);
+  // e = F_r - F_e > 0: a foot loaded more than the forward model expects (F_e <= 0.547) raises the gain.
+  EXPECT_GT(out.gamma1, kP.M + 0.05);
+  // A leg that feels nothing where stance is expected lowers it.
+  LegCircuit air(kP, kMap);
+  LegInput none;
+  none.phase = RunPhase::kRunning;
+  for (int n = 0; n < 100; ++n) out = air.step(none);
+  EXPECT_LT(out.gamma1, kP.M - 0.01);
 
   ControllerParams fixed = kP;
   fixed.learning = false;
@@ -81,6 +88,24 @@ TEST(LegCircuit, RunningPhaseFeedsBackAndLearns) {
   for (int n = 0; n < 100; ++n) out = f.step(in);
   EXPECT_DOUBLE_EQ(out.gamma1, kP.fixed_gamma);
   EXPECT_EQ(out.k_fast, 0.0);
+}
+
+// The mechanism of self-organisation (Eq. 1 with the learner): a leg whose foot is loaded in a rhythm slower
+// than its own CPG locks onto that rhythm; the legs of the robot couple this way, through the body.
+TEST(LegCircuit, CpgEntrainsToAPeriodicGroundLoad) {
+  for (int load_period : {57, 60, 66}) {  // steps; the free CPG period is 53.4 at MI 0.075
+    LegCircuit leg(kP, kMap);
+    std::vector<double> o1;
+    for (int n = 0; n < 1800; ++n) {
+      LegInput in;
+      in.phase = RunPhase::kRunning;
+      const double ph = static_cast<double>(n % load_period) / load_period;
+      in.grf = ph < 0.6 ? kP.grf_norm * std::sin(M_PI * ph / 0.6) : 0.0;
+      o1.push_back(leg.step(in).o1);
+    }
+    const std::vector<double> tail(o1.begin() + 900, o1.end());
+    EXPECT_NEAR(test::mean_period(tail, 1), load_period, 0.5) << "load period " << load_period;
+  }
 }
 
 // The reflex command enters the hip2 and knee motor neurons (Eq. 3) one step later.
