@@ -32,7 +32,10 @@ target_compile_options(neuroloco_warnings INTERFACE -Wall -Wextra -Wpedantic -Ws
 
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
 
+add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(leg_controller)
 add_subdirectory(body_reflex)

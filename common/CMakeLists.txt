@@ -2,6 +2,12 @@
 add_library(neuroloco_common
   src/params.cpp
   src/vrn.cpp
+  src/process.cpp
 )
 target_include_directories(neuroloco_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(neuroloco_common PUBLIC yaml-cpp PRIVATE neuroloco_warnings)
+
+# The DDS plumbing every process shares: participant, topics, QoS by role, taking samples.
+add_library(neuroloco_dds src/dds.cpp)
+target_include_directories(neuroloco_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(neuroloco_dds PUBLIC neuroloco_common neuroloco_idl fastrtps PRIVATE neuroloco_warnings)

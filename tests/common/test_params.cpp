@@ -15,6 +15,8 @@ struct Demo {
   double offset;
   int steps;
   bool enabled;
+  std::string mode;
+  std::string path;
 };
 
 const ParamTable<Demo>& table() {
@@ -24,6 +26,8 @@ const ParamTable<Demo>& table() {
                                       {"map.offset", &Demo::offset, -0.4, -1.0, 1.0, "rad", "an offset"},
                                       {"steps", &Demo::steps, 25, 1, 1000, "steps", "a count"},
                                       {"enabled", &Demo::enabled, 1, 0, 1, "bool", "a switch"},
+                                      Param<Demo>::choice("mode", &Demo::mode, {"fast", "slow"}, "a mode"),
+                                      Param<Demo>::text("path", &Demo::path, "a/b.urdf", "a file"),
                                   },
                                   [](const Demo& d) {
                                     if (d.gain > 0.9 && d.steps > 500) throw ParamError("demo: gain and steps too big together");
@@ -120,4 +124,17 @@ TEST(Params, DescribeListsEveryKey) {
   const std::string s = table().describe();
   for (const char* k : {"demo.gain", "demo.map.offset", "demo.steps", "demo.enabled", "rad"})
     EXPECT_NE(s.find(k), std::string::npos) << k;
+}
+
+TEST(Params, ChoiceAndTextParameters) {
+  Demo d = table().defaults();
+  EXPECT_EQ(d.mode, "fast");
+  EXPECT_EQ(d.path, "a/b.urdf");
+  d = table().load(YAML::Load("demo: {mode: slow, path: x.urdf}")["demo"], "test.yaml");
+  EXPECT_EQ(d.mode, "slow");
+  EXPECT_EQ(d.path, "x.urdf");
+  const std::string e = error_of("demo: {mode: medium}");
+  EXPECT_NE(e.find("demo.mode = 'medium' is not one of fast, slow"), std::string::npos) << e;
+  EXPECT_EQ(YAML::Dump(table().to_yaml(d)).find("mode: slow") != std::string::npos, true);
+  EXPECT_NE(table().describe().find("{fast, slow}"), std::string::npos);
 }

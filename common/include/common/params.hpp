@@ -3,9 +3,11 @@
 // out-of-range values with a message that names the key, the value and what is allowed, applies `--set
 // key=value` overrides, and writes the resolved values back out (so every run records what it used).
 //
-// A struct S keeps plain members (double, int or bool); its table points at them:
+// A struct S keeps plain members (double, int, bool or std::string); its table points at them:
 //   ParamTable<S> t{"controller", {
-//       {"MI", &S::MI, 0.075, 0.02, 0.2, "1", "modulatory input: sets the CPG frequency"}, ...}};
+//       {"MI", &S::MI, 0.075, 0.02, 0.2, "1", "modulatory input: sets the CPG frequency"},
+//       Param<S>::choice("timing", &S::timing, {"lockstep", "realtime"}, "how the simulator is paced"),
+//       Param<S>::text("robot", &S::robot, "robots/x.urdf", "the robot's URDF"), ...}};
 // Keys may be dotted ("map.hip2_offset"): in YAML that is a nested map.
 #pragma once
 
@@ -44,13 +46,33 @@ std::string closest_key(const std::string& key, const std::vector<std::string>& 
 
 template <class S>
 struct Param {
-  using Field = std::variant<double S::*, int S::*, bool S::*>;
+  using Field = std::variant<double S::*, int S::*, bool S::*, std::string S::*>;
   std::string key;      // dotted name within the table's section
   Field field;          // the member it sets
-  double def;           // default (bool: 0 or 1)
-  double lo, hi;        // allowed closed range (ignored for bool)
-  std::string units;    // SI units, "1" for dimensionless, "bool" for switches
+  double def = 0;       // default (bool: 0 or 1; unused for text)
+  double lo = 0, hi = 0;  // allowed closed range (numbers only)
+  std::string units;    // SI units, "1" for dimensionless, "bool" for switches, "text" or "choice"
   std::string meaning;  // one line
+  std::vector<std::string> choices;  // text: the allowed values (empty: any text)
+  std::string def_text;              // text: the default
+
+  // A number or a switch: {key, &S::member, default, min, max, units, meaning}.
+  Param(std::string k, Field f, double d, double min, double max, std::string u, std::string m)
+      : key(std::move(k)), field(f), def(d), lo(min), hi(max), units(std::move(u)), meaning(std::move(m)) {}
+
+  // A text parameter restricted to `allowed` (the first is the default).
+  static Param choice(std::string key, std::string S::*field, std::vector<std::string> allowed, std::string meaning) {
+    Param p(std::move(key), field, 0, 0, 0, "choice", std::move(meaning));
+    p.def_text = allowed.at(0);
+    p.choices = std::move(allowed);
+    return p;
+  }
+  // A free text parameter (a path, a name).
+  static Param text(std::string key, std::string S::*field, std::string def, std::string meaning) {
+    Param p(std::move(key), field, 0, 0, 0, "text", std::move(meaning));
+    p.def_text = std::move(def);
+    return p;
+  }
 };
 
 template <class S>
@@ -62,7 +84,7 @@ class ParamTable {
              std::function<void(const S&)> cross_check = nullptr)
       : section_(std::move(section)), params_(std::move(params)), cross_check_(std::move(cross_check)) {
     for (const auto& p : params_) {
-      if (p.field.index() != 2 && !(p.lo <= p.def && p.def <= p.hi))
+      if (p.field.index() < 2 && !(p.lo <= p.def && p.def <= p.hi))
         throw std::logic_error("parameter table " + section_ + ": default of " + p.key + " outside its range");
     }
   }
@@ -73,7 +95,12 @@ class ParamTable {
   // Every member at its declared default.
   S defaults() const {
     S s{};
-    for (const auto& p : params_) assign(s, p, p.def);
+    for (const auto& p : params_) {
+      if (p.field.index() == 3)
+        s.*std::get<3>(p.field) = p.def_text;
+      else
+        assign(s, p, p.def);
+    }
     return s;
   }
 
@@ -123,7 +150,12 @@ class ParamTable {
 
   // Range and relation checks; loaders call it, so do setters of structs built in code.
   void check(const S& s) const {
-    for (const auto& p : params_) check_one(p, get(s, p), "");
+    for (const auto& p : params_) {
+      if (p.field.index() == 3)
+        check_text(p, s.*std::get<3>(p.field), "");
+      else
+        check_one(p, get(s, p), "");
+    }
     if (cross_check_) cross_check_(s);
   }
 
@@ -138,6 +170,7 @@ class ParamTable {
       if (p.field.index() == 0) leaf[rest] = s.*std::get<0>(p.field);
       if (p.field.index() == 1) leaf[rest] = s.*std::get<1>(p.field);
       if (p.field.index() == 2) leaf[rest] = s.*std::get<2>(p.field);
+      if (p.field.index() == 3) leaf[rest] = s.*std::get<3>(p.field);
     }
     return out;
   }
@@ -146,8 +179,9 @@ class ParamTable {
   std::string describe() const {
     std::string out;
     for (const auto& p : params_) {
-      out += "  " + qualified(p.key) + " = " + format(p, p.def);
-      if (p.field.index() != 2) out += "  [" + num(p.lo) + ", " + num(p.hi) + "]";
+      out += "  " + qualified(p.key) + " = " + (p.field.index() == 3 ? p.def_text : format(p, p.def));
+      if (p.field.index() < 2) out += "  [" + num(p.lo) + ", " + num(p.hi) + "]";
+      if (!p.choices.empty()) out += "  {" + join(p.choices) + "}";
       out += "  (" + p.units + ")  " + p.meaning + "\n";
     }
     return out;
@@ -169,12 +203,30 @@ class ParamTable {
 
   void set_text(S& s, const Param<S>& p, const std::string& text, const std::string& source) const {
     const std::string where = source + ": " + qualified(p.key);
+    if (p.field.index() == 3) {
+      check_text(p, text, source + ": ");
+      s.*std::get<3>(p.field) = text;
+      return;
+    }
     double v = 0;
     if (p.field.index() == 0) v = parse_real(where, text);
     if (p.field.index() == 1) v = parse_integer(where, text);
     if (p.field.index() == 2) v = parse_bool(where, text) ? 1 : 0;
     check_one(p, v, source + ": ");
     assign(s, p, v);
+  }
+
+  void check_text(const Param<S>& p, const std::string& v, const std::string& prefix) const {
+    if (p.choices.empty()) return;
+    for (const auto& c : p.choices)
+      if (c == v) return;
+    throw ParamError(prefix + qualified(p.key) + " = '" + v + "' is not one of " + join(p.choices) + " (" +
+                     p.meaning + ")");
+  }
+  static std::string join(const std::vector<std::string>& v) {
+    std::string out;
+    for (const auto& x : v) out += (out.empty() ? "" : ", ") + x;
+    return out;
   }
 
   void check_one(const Param<S>& p, double v, const std::string& prefix) const {

@@ -1,0 +1,133 @@
+// body_reflex: the attitude reflexes as a DDS process. It reads body/state (attitude and the feet's forces
+// for the stance gate) and publishes one reflex command per leg on reflex/<L>, computed from the body state
+// of tick n and used by the legs at tick n + 1.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <memory>
+#include <yaml-cpp/yaml.h>
+
+#include "body_reflex/attitude_reflex.hpp"
+#include "common/dds.hpp"
+#include "common/legs.hpp"
+#include "common/process.hpp"
+
+namespace neuroloco {
+namespace {
+
+using namespace std::chrono_literals;
+
+class ReflexProcess {
+ public:
+  explicit ReflexProcess(int domain)
+      : node_("body_reflex", domain),
+        control_(node_.reader(node_.topic<msg::RunControlPubSubType>(dds::kControlTopic), dds::Role::kControl)),
+        body_(node_.reader(node_.topic<msg::BodyStatePubSubType>(dds::kBodyStateTopic), dds::Role::kTick)),
+        status_(node_, "body_reflex") {
+    for (int i = 0; i < kLegCount; ++i)
+      reflex_[static_cast<std::size_t>(i)] =
+          node_.writer(node_.topic<msg::ReflexCommandPubSubType>(dds::reflex_topic(i)), dds::Role::kTickLive);
+    dds::attach_data_available(ws_, control_);
+    dds::attach_data_available(ws_, body_);
+  }
+
+  int run() {
+    status_.publish(msg::STATUS_STARTING, 0);
+    auto last_assert = std::chrono::steady_clock::now();
+    bool ready = false;
+    while (!stop_requested() && !finished_) {
+      dds::wait_for_data(ws_, 50ms);
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_assert >= dds::kLivelinessAssertPeriod) {
+        for (auto* w : reflex_) w->assert_liveliness();
+        last_assert = now;
+      }
+      if (!ready && run_ == 0 && dds::matched_writers(body_) > 0 && all_reflexes_matched()) {
+        ready = true;
+        status_.publish(msg::STATUS_READY, 0);
+      }
+      take_control();
+      msg::BodyState b;
+      while (dds::take_one(body_, b))
+        if (b.run() == run_ && reflex_net_) answer(b);
+    }
+    status_.publish(msg::STATUS_STOPPED, run_);
+    return failed_ ? 1 : 0;
+  }
+
+ private:
+  bool all_reflexes_matched() const {
+    for (auto* w : reflex_)
+      if (dds::matched_readers(w) == 0) return false;
+    return true;
+  }
+
+  void take_control() {
+    msg::RunControl c;
+    while (dds::take_one(control_, c)) {
+      if (c.command() == msg::CONTROL_START && c.run() != run_) {
+        try {
+          const YAML::Node root = YAML::Load(c.scenario());
+          const ReflexParams p = reflex_param_table().load(root["reflex"], "run/control");
+          const double rate = root["control_rate"] ? root["control_rate"].as<double>() : 60.0;
+          reflex_net_ = std::make_unique<AttitudeReflex>(p, 1.0 / rate);
+          run_ = c.run();
+          status_.publish(msg::STATUS_RUNNING, run_);
+        } catch (const std::exception& e) {
+          std::cerr << "body_reflex: " << e.what() << "\n";
+          status_.publish(msg::STATUS_FAILED, c.run(), e.what());
+          failed_ = finished_ = true;
+        }
+      } else if (c.command() == msg::CONTROL_STOP && c.run() == run_ && run_ != 0) {
+        finished_ = true;
+      }
+    }
+  }
+
+  void answer(const msg::BodyState& b) {
+    ReflexInput in;
+    in.roll = b.roll();
+    in.pitch = b.pitch();
+    for (std::size_t i = 0; i < 4; ++i) in.grf[i] = b.grf()[i];
+    const auto out = reflex_net_->step(in);
+    for (std::size_t i = 0; i < 4; ++i) {
+      msg::ReflexCommand r;
+      r.run(run_);
+      r.tick(b.tick());
+      r.t(b.t());
+      r.hip2(out[i].hip2);
+      r.knee(out[i].knee);
+      reflex_[i]->write(&r);
+    }
+  }
+
+  dds::Node node_;
+  dds::fdds::DataReader* control_;
+  dds::fdds::DataReader* body_;
+  std::array<dds::fdds::DataWriter*, kLegCount> reflex_{};
+  dds::StatusPublisher status_;
+  dds::fdds::WaitSet ws_;
+  std::uint64_t run_ = 0;
+  bool finished_ = false, failed_ = false;
+  std::unique_ptr<AttitudeReflex> reflex_net_;
+};
+
+}  // namespace
+}  // namespace neuroloco
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "The attitude reflexes (paper section III.C) as a DDS process: reads body/state, publishes reflex/<L>\n"
+      "for each leg. Parameters come from the scenario the orchestrator publishes on run/control."};
+  int domain = -1;
+  app.add_option("--domain", domain, "DDS domain id (default: $NEUROLOCO_DOMAIN or 0)")->check(CLI::Range(0, 232));
+  CLI11_PARSE(app, argc, argv);
+  neuroloco::install_stop_handlers();
+  try {
+    neuroloco::ReflexProcess p(domain >= 0 ? domain : neuroloco::dds::default_domain());
+    return p.run();
+  } catch (const std::exception& e) {
+    std::cerr << "body_reflex: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,121 @@
+// The DDS plumbing shared by every process: one participant per process, topics by name, QoS by the role a
+// topic plays, and helpers to take samples. Only the process shells (main.cpp files and their small loops)
+// include this; the logic libraries know nothing of DDS.
+#pragma once
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "neurolocoPubSubTypes.h"
+
+namespace neuroloco::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+// Topic names (DESIGN.md). One topic per leg for sensors, reflexes and commands, so that each leg's
+// controller subscribes to its own leg's topics and nothing else.
+std::string leg_sensor_topic(int leg);   // leg/RF/sensor
+std::string leg_command_topic(int leg);  // leg/RF/command
+std::string reflex_topic(int leg);       // reflex/RF
+inline const char* kBodyStateTopic = "body/state";
+inline const char* kControlTopic = "run/control";
+inline const char* kStatusTopic = "run/status";
+inline const char* kTelemetryTopic = "run/telemetry";
+inline const char* kEventTopic = "run/event";
+
+// The roles a topic plays, each with its QoS (dds.cpp says why).
+enum class Role {
+  kTick,      // per-tick data on the control path (sensors, body state)
+  kTickLive,  // per-tick data whose writer's loss must be seen fast (leg commands, reflexes)
+  kControl,   // run control and process status: the latest state, also for late joiners
+  kRecord,    // telemetry rows and events: every sample, none lost
+};
+
+// Liveliness lease of kTickLive writers: a SIGKILLed leg is seen lost within this (plus one announcement).
+constexpr std::chrono::milliseconds kLivelinessLease{200};
+// How often a live writer asserts itself when it has nothing to write (idle in lockstep, between runs).
+constexpr std::chrono::milliseconds kLivelinessAssertPeriod{50};
+
+fdds::DataWriterQos writer_qos(Role role);
+fdds::DataReaderQos reader_qos(Role role);
+
+// One DDS participant with one publisher and one subscriber; deletes every entity it made when destroyed.
+class Node {
+ public:
+  Node(const std::string& name, int domain);
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  // The topic of that name and type, created on first use (throws std::runtime_error on failure).
+  template <class PubSubType>
+  fdds::Topic* topic(const std::string& name) {
+    auto it = topics_.find(name);
+    if (it != topics_.end()) return it->second;
+    fdds::TypeSupport type(new PubSubType());
+    return make_topic(name, type);
+  }
+
+  fdds::DataWriter* writer(fdds::Topic* topic, Role role);
+  fdds::DataReader* reader(fdds::Topic* topic, Role role);
+  fdds::DomainParticipant* participant() const { return participant_; }
+  const std::string& name() const { return name_; }
+
+ private:
+  fdds::Topic* make_topic(const std::string& name, fdds::TypeSupport& type);
+  std::string name_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, fdds::Topic*> topics_;
+};
+
+// Takes the oldest unread valid sample; false if there is none.
+template <class T>
+bool take_one(fdds::DataReader* reader, T& out) {
+  fdds::SampleInfo info;
+  while (reader->take_next_sample(&out, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+    if (info.valid_data) return true;
+  return false;
+}
+
+// Waits up to `timeout` for any of the readers attached to `ws` to have data; false on timeout.
+bool wait_for_data(fdds::WaitSet& ws, std::chrono::milliseconds timeout);
+
+// Attaches a reader's DATA_AVAILABLE status condition to a wait set.
+void attach_data_available(fdds::WaitSet& ws, fdds::DataReader* reader);
+
+// Number of writers matched with a reader, and of readers matched with a writer.
+int matched_writers(fdds::DataReader* reader);
+int matched_readers(fdds::DataWriter* writer);
+// Number of matched writers whose liveliness is currently asserted (kTickLive topics).
+int alive_writers(fdds::DataReader* reader);
+
+// Publishes this process's state on run/status (what the orchestrator waits on).
+class StatusPublisher {
+ public:
+  StatusPublisher(Node& node, std::string name);
+  void publish(std::uint8_t state, std::uint64_t run, const std::string& detail = "");
+
+ private:
+  std::string name_;
+  fdds::DataWriter* writer_;
+};
+
+// The DDS domain: --domain if given, else $NEUROLOCO_DOMAIN, else 0.
+int default_domain();
+
+}  // namespace neuroloco::dds

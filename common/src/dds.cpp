@@ -1,0 +1,181 @@
+#include "common/dds.hpp"
+
+#include <cstdlib>
+#include <stdexcept>
+#include <unistd.h>
+
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
+
+#include "common/legs.hpp"
+
+namespace neuroloco::dds {
+
+using eprosima::fastrtps::types::ReturnCode_t;
+
+std::string leg_sensor_topic(int leg) { return std::string("leg/") + leg_name(leg) + "/sensor"; }
+std::string leg_command_topic(int leg) { return std::string("leg/") + leg_name(leg) + "/command"; }
+std::string reflex_topic(int leg) { return std::string("reflex/") + leg_name(leg); }
+
+namespace {
+
+eprosima::fastrtps::Duration_t duration(std::chrono::milliseconds ms) {
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms.count() / 1000),
+                                        static_cast<uint32_t>((ms.count() % 1000) * 1000000));
+}
+
+template <class Qos>
+void apply(Qos& q, Role role) {
+  switch (role) {
+    case Role::kTick:
+    case Role::kTickLive:
+      // Reliable: in lockstep a lost sensor or command would stall the tick, so none may be lost. Keep the last
+      // 8: at most one tick is ever outstanding in lockstep (a reflex may lag one tick behind the body state it
+      // answers), and in realtime the newest sample is the one used, older ones are dropped, not queued.
+      q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+      q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+      q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 8;
+      if (role == Role::kTickLive) {
+        // MANUAL_BY_TOPIC: each write asserts the writer, and a short lease reports a killed leg within it. (In
+        // Fast DDS 2.9.1 AUTOMATIC and MANUAL_BY_PARTICIPANT liveliness report a SIGKILLed writer only when its
+        // participant's lease expires if another participant is alive: upstream issue 4373.)
+        q.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+        q.liveliness().lease_duration = duration(kLivelinessLease);
+        q.liveliness().announcement_period = duration(kLivelinessAssertPeriod);
+      }
+      break;
+    case Role::kControl:
+      // The latest run control and status, delivered reliably and kept for processes that join late (a
+      // restarted leg learns the running scenario from it).
+      q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+      q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 1;
+      break;
+    case Role::kRecord:
+      // Every telemetry row and event must reach the recorder: reliable and keep all (the writer blocks rather
+      // than drop when the recorder falls behind). Volatile: the recorder is matched before a run starts, and a
+      // writer keeps a sample only until every reader has acknowledged it.
+      q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+      q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+      q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+      break;
+  }
+}
+
+}  // namespace
+
+fdds::DataWriterQos writer_qos(Role role) {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  apply(q, role);
+  if (role == Role::kRecord) q.reliability().max_blocking_time = duration(std::chrono::milliseconds(5000));
+  return q;
+}
+
+fdds::DataReaderQos reader_qos(Role role) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  apply(q, role);
+  return q;
+}
+
+Node::Node(const std::string& name, int domain) : name_(name) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  factory->load_profiles();  // so that an XML default profile (FASTRTPS_DEFAULT_PROFILES_FILE) applies
+  fdds::DomainParticipantQos pq;
+  factory->get_default_participant_qos(pq);
+  pq.name(name);
+  // A short participant lease, so that a killed process's endpoints are unmatched within seconds, not 20 s.
+  pq.wire_protocol().builtin.discovery_config.leaseDuration = duration(std::chrono::milliseconds(2000));
+  pq.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
+      duration(std::chrono::milliseconds(500));
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq);
+  if (!participant_) throw std::runtime_error(name + ": cannot create a DDS participant on domain " + std::to_string(domain));
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) throw std::runtime_error(name + ": cannot create a DDS publisher or subscriber");
+}
+
+Node::~Node() {
+  if (!participant_) return;
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Node::make_topic(const std::string& name, fdds::TypeSupport& type) {
+  type.register_type(participant_);  // refused when already registered, which is fine
+  if (participant_->find_type(type.get_type_name()).empty())
+    throw std::runtime_error(name_ + ": cannot register type " + type.get_type_name());
+  fdds::Topic* t = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (!t) throw std::runtime_error(name_ + ": cannot create topic " + name);
+  topics_[name] = t;
+  return t;
+}
+
+fdds::DataWriter* Node::writer(fdds::Topic* topic, Role role) {
+  fdds::DataWriter* w = publisher_->create_datawriter(topic, writer_qos(role));
+  if (!w) throw std::runtime_error(name_ + ": cannot create a writer on " + topic->get_name());
+  return w;
+}
+
+fdds::DataReader* Node::reader(fdds::Topic* topic, Role role) {
+  fdds::DataReader* r = subscriber_->create_datareader(topic, reader_qos(role));
+  if (!r) throw std::runtime_error(name_ + ": cannot create a reader on " + topic->get_name());
+  return r;
+}
+
+bool wait_for_data(fdds::WaitSet& ws, std::chrono::milliseconds timeout) {
+  fdds::ConditionSeq active;
+  const auto to = eprosima::fastrtps::Duration_t(static_cast<int32_t>(timeout.count() / 1000),
+                                                 static_cast<uint32_t>((timeout.count() % 1000) * 1000000));
+  return ws.wait(active, to) == ReturnCode_t::RETCODE_OK && !active.empty();
+}
+
+void attach_data_available(fdds::WaitSet& ws, fdds::DataReader* reader) {
+  fdds::StatusCondition& c = reader->get_statuscondition();
+  c.set_enabled_statuses(fdds::StatusMask::data_available());
+  ws.attach_condition(c);
+}
+
+int matched_writers(fdds::DataReader* reader) {
+  fdds::SubscriptionMatchedStatus s;
+  reader->get_subscription_matched_status(s);
+  return s.current_count;
+}
+
+int matched_readers(fdds::DataWriter* writer) {
+  fdds::PublicationMatchedStatus s;
+  writer->get_publication_matched_status(s);
+  return s.current_count;
+}
+
+int alive_writers(fdds::DataReader* reader) {
+  fdds::LivelinessChangedStatus s;
+  reader->get_liveliness_changed_status(s);
+  return s.alive_count;
+}
+
+StatusPublisher::StatusPublisher(Node& node, std::string name)
+    : name_(std::move(name)),
+      writer_(node.writer(node.topic<msg::ProcessStatusPubSubType>(kStatusTopic), Role::kControl)) {}
+
+void StatusPublisher::publish(std::uint8_t state, std::uint64_t run, const std::string& detail) {
+  msg::ProcessStatus s;
+  s.name(name_);
+  s.pid(static_cast<int32_t>(getpid()));
+  s.state(state);
+  s.run(run);
+  s.detail(detail);
+  writer_->write(&s);
+}
+
+int default_domain() {
+  const char* env = std::getenv("NEUROLOCO_DOMAIN");
+  if (!env || !*env) return 0;
+  char* end = nullptr;
+  const long d = std::strtol(env, &end, 10);
+  if (*end != '\0' || d < 0 || d > 232) throw std::runtime_error(std::string("NEUROLOCO_DOMAIN='") + env + "' is not a DDS domain id (0-232)");
+  return static_cast<int>(d);
+}
+
+}  // namespace neuroloco::dds

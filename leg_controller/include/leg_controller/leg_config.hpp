@@ -1,0 +1,24 @@
+// What a leg controller takes from a scenario: its circuit's parameters, the joint map, the timing mode and
+// its CPG's start. Parsed from the scenario the orchestrator publishes (the orchestrator has already
+// validated the whole file; this reads only the sections a leg needs and checks them again).
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "common/legs.hpp"
+#include "leg_controller/controller_params.hpp"
+
+namespace neuroloco {
+
+struct LegConfig {
+  ControllerParams controller;
+  JointMap joint_map;
+  bool lockstep = true;
+  std::array<double, kLegCount> initial_o1{}, initial_o2{};  // each leg's CPG start
+};
+
+// Throws ParamError naming `source` on a bad section.
+LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::string& source);
+
+}  // namespace neuroloco

@@ -1,0 +1,202 @@
+// leg_controller --leg RF|RH|LF|LH: one leg's neural circuit and learner as a DDS process.
+// It reads only its own leg's topics (leg/<L>/sensor, reflex/<L>) and the run control, and writes only
+// leg/<L>/command and its status. Nothing is shared with the other legs.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "common/dds.hpp"
+#include "common/legs.hpp"
+#include "common/process.hpp"
+#include "leg_controller/leg_circuit.hpp"
+#include "leg_controller/leg_config.hpp"
+
+namespace neuroloco {
+namespace {
+
+using namespace std::chrono_literals;
+
+class LegProcess {
+ public:
+  LegProcess(int leg, int domain)
+      : leg_(leg),
+        name_(std::string("leg_") + leg_name(leg)),
+        node_(name_, domain),
+        control_(node_.reader(node_.topic<msg::RunControlPubSubType>(dds::kControlTopic), dds::Role::kControl)),
+        sensor_(node_.reader(node_.topic<msg::LegSensorPubSubType>(dds::leg_sensor_topic(leg)), dds::Role::kTick)),
+        reflex_(node_.reader(node_.topic<msg::ReflexCommandPubSubType>(dds::reflex_topic(leg)), dds::Role::kTickLive)),
+        command_(node_.writer(node_.topic<msg::LegCommandPubSubType>(dds::leg_command_topic(leg)), dds::Role::kTickLive)),
+        status_(node_, name_) {
+    dds::attach_data_available(ws_, control_);
+    dds::attach_data_available(ws_, sensor_);
+    dds::attach_data_available(ws_, reflex_);
+  }
+
+  int run() {
+    publish_status(msg::STATUS_STARTING, "");
+    auto last_assert = std::chrono::steady_clock::now();
+    while (!stop_requested() && !finished_) {
+      dds::wait_for_data(ws_, 50ms);
+      // Liveliness is asserted by every command; while idle (between runs, or while the simulator waits on
+      // another leg) assert it explicitly so the simulator does not take this leg for dead.
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_assert >= dds::kLivelinessAssertPeriod) {
+        command_->assert_liveliness();
+        last_assert = now;
+      }
+      if (run_ == 0 && !ready_ && dds::matched_writers(sensor_) > 0 && dds::matched_readers(command_) > 0) {
+        ready_ = true;
+        publish_status(msg::STATUS_READY, "");
+      }
+      take_control();
+      take_reflexes();
+      take_sensors();
+      while (!pending_.empty() && answer(pending_.begin()->second)) pending_.erase(pending_.begin());
+    }
+    publish_status(msg::STATUS_STOPPED, "");
+    return failed_ ? 1 : 0;
+  }
+
+ private:
+  void publish_status(std::uint8_t state, const std::string& detail) { status_.publish(state, run_, detail); }
+
+  void take_control() {
+    msg::RunControl c;
+    while (dds::take_one(control_, c)) {
+      if (c.command() == msg::CONTROL_START && c.run() != run_) {
+        try {
+          const LegConfig cfg = leg_config_from_yaml(c.scenario(), "run/control");
+          circuit_ = std::make_unique<LegCircuit>(cfg.controller, cfg.joint_map, cfg.initial_o1[leg_], cfg.initial_o2[leg_]);
+          lockstep_ = cfg.lockstep;
+          run_ = c.run();
+          pending_.clear();
+          reflexes_.clear();
+          publish_status(msg::STATUS_RUNNING, "");
+        } catch (const std::exception& e) {
+          std::cerr << name_ << ": " << e.what() << "\n";
+          publish_status(msg::STATUS_FAILED, e.what());
+          failed_ = finished_ = true;
+        }
+      } else if (c.command() == msg::CONTROL_STOP && c.run() == run_ && run_ != 0) {
+        finished_ = true;  // the run is over; this process's work is done
+      }
+    }
+  }
+
+  void take_reflexes() {
+    msg::ReflexCommand r;
+    while (dds::take_one(reflex_, r)) {
+      if (r.run() != run_) continue;
+      reflexes_[r.tick()] = r;
+      while (reflexes_.size() > 16) reflexes_.erase(reflexes_.begin());
+    }
+  }
+
+  void take_sensors() {
+    msg::LegSensor s;
+    while (dds::take_one(sensor_, s)) {
+      if (s.run() != run_ || !circuit_) continue;
+      const std::int64_t received = monotonic_ns();
+      if (!lockstep_) pending_.clear();  // realtime: only the newest sensor sample matters
+      pending_[s.tick()] = {s, received};
+    }
+  }
+
+  struct Pending {
+    msg::LegSensor sensor;
+    std::int64_t received_ns;
+  };
+
+  // Computes and publishes the command for one sensor sample. In lockstep it first waits for the reflex of
+  // the previous tick (while the body reflex is alive), so a run is deterministic; in realtime the newest
+  // reflex is used. Returns false to wait.
+  bool answer(const Pending& p) {
+    const std::uint32_t tick = p.sensor.tick();
+    const msg::ReflexCommand* reflex = nullptr;
+    if (tick > 0) {
+      auto it = reflexes_.find(tick - 1);
+      if (it != reflexes_.end()) {
+        reflex = &it->second;
+      } else if (lockstep_ && dds::alive_writers(reflex_) > 0) {
+        return false;
+      } else if (!lockstep_ && !reflexes_.empty()) {
+        reflex = &reflexes_.rbegin()->second;
+      }
+    }
+    LegInput in;
+    for (std::size_t j = 0; j < 3; ++j) in.q[j] = p.sensor.q()[j];
+    in.grf = p.sensor.grf();
+    in.phase = p.sensor.phase() == msg::PHASE_RUNNING ? RunPhase::kRunning : RunPhase::kHeld;
+    if (reflex) {
+      in.reflex_hip2 = reflex->hip2();
+      in.reflex_knee = reflex->knee();
+    }
+    const LegOutput out = circuit_->step(in);
+
+    msg::LegCommand c;
+    c.run(run_);
+    c.tick(tick);
+    c.t(p.sensor.t());
+    for (std::size_t j = 0; j < 3; ++j) c.q_cmd()[j] = out.q_cmd[j];
+    c.gamma1(out.gamma1);
+    c.gamma2(out.gamma2);
+    c.o1(out.o1);
+    c.o2(out.o2);
+    c.F(out.F);
+    c.fe(out.Fe);
+    c.rfx_hip2(in.reflex_hip2);
+    c.rfx_knee(in.reflex_knee);
+    c.reflex_tick(reflex ? static_cast<int32_t>(reflex->tick()) : -1);
+    c.rejected(out.rejected);
+    c.recv_ns(p.received_ns);
+    c.send_ns(monotonic_ns());
+    command_->write(&c);
+    return true;
+  }
+
+  int leg_;
+  std::string name_;
+  dds::Node node_;
+  dds::fdds::DataReader* control_;
+  dds::fdds::DataReader* sensor_;
+  dds::fdds::DataReader* reflex_;
+  dds::fdds::DataWriter* command_;
+  dds::StatusPublisher status_;
+  dds::fdds::WaitSet ws_;
+
+  std::uint64_t run_ = 0;
+  bool lockstep_ = true;
+  bool ready_ = false;
+  bool finished_ = false;
+  bool failed_ = false;
+  std::unique_ptr<LegCircuit> circuit_;
+  std::map<std::uint32_t, Pending> pending_;
+  std::map<std::uint32_t, msg::ReflexCommand> reflexes_;
+};
+
+}  // namespace
+}  // namespace neuroloco
+
+int main(int argc, char** argv) {
+  using namespace neuroloco;
+  CLI::App app{
+      "One leg's neural controller (CPG circuit and dual-rate learner) as a DDS process. It subscribes to its\n"
+      "own leg's sensor and reflex topics and the run control, and publishes its leg's commands. Parameters come\n"
+      "from the scenario the orchestrator publishes on run/control."};
+  std::string leg;
+  int domain = -1;
+  app.add_option("--leg", leg, "the leg this process controls")->required()->check(CLI::IsMember({"RF", "RH", "LF", "LH"}));
+  app.add_option("--domain", domain, "DDS domain id (default: $NEUROLOCO_DOMAIN or 0)")->check(CLI::Range(0, 232));
+  CLI11_PARSE(app, argc, argv);
+  install_stop_handlers();
+  try {
+    LegProcess p(*leg_index(leg), domain >= 0 ? domain : neuroloco::dds::default_domain());
+    return p.run();
+  } catch (const std::exception& e) {
+    std::cerr << "leg_controller " << leg << ": " << e.what() << "\n";
+    return 1;
+  }
+}
