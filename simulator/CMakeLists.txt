@@ -1,0 +1,21 @@
+# The plant (issue 3): the quadruped of robots/*.urdf in Simbody. A library with a plain API (no DDS); the
+# simulator process (DDS shell, later) links it. Benchmarks land in build/bin/.
+find_package(Simbody REQUIRED)
+find_package(urdfdom REQUIRED PATHS /usr/lib/x86_64-linux-gnu/urdfdom/cmake)
+
+add_library(neuroloco_plant
+  src/robot_model.cpp
+  src/simbody_builder.cpp
+  src/contact.cpp
+  src/plant.cpp
+)
+target_include_directories(neuroloco_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Simbody's and urdfdom's headers come in through imported targets, hence as SYSTEM includes (no warnings).
+target_link_libraries(neuroloco_plant
+  PUBLIC neuroloco_common SimTKsimbody SimTKmath SimTKcommon Eigen3::Eigen
+  PRIVATE urdfdom::urdfdom_model neuroloco_warnings)
+target_compile_definitions(neuroloco_plant PUBLIC NEUROLOCO_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots")
+
+# Real-time factor (standing, scripted trot), step-halving accuracy, and a fixed run for callgrind.
+add_executable(plant_bench bench/plant_bench.cpp)
+target_link_libraries(plant_bench PRIVATE neuroloco_plant neuroloco_warnings)

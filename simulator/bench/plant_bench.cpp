@@ -1,0 +1,252 @@
+// plant_bench: the plant's real-time factor (simulated seconds per wall second, this thread only), standing and
+// with a scripted trot, the step-halving accuracy figures, the cleanliness of the standing contact forces on
+// physics substeps, and creep under a sideways push. Reports; never asserts a speed.
+//
+//   plant_bench                         # everything, 5 runs each, median reported
+//   plant_bench --mode stand --seconds 2 --runs 1    # a fixed short run (scripts/callgrind_plant.sh uses it)
+// Options: --mode stand|trot|all, --seconds S (simulated, per run), --runs N, --substeps N, --urdf PATH.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "simulator/plant.hpp"
+
+using namespace neuroloco;
+using namespace neuroloco::sim;
+
+namespace {
+
+struct Options {
+  std::string mode = "all";
+  double seconds = 10;
+  int runs = 5;
+  int substeps = 0;  // 0: the default
+  std::string urdf = std::string(NEUROLOCO_ROBOTS_DIR) + "/laikago_like.urdf";
+  std::vector<std::pair<std::string, std::string>> sets;  // --set key=value (plant parameters)
+};
+
+Options g_options;
+
+PlantParams params_with(int substeps) {
+  PlantParams p = plant_param_table().defaults();
+  for (const auto& [k, v] : g_options.sets) plant_param_table().set(p, k, v, "--set");
+  if (substeps > 0) p.substeps = substeps;
+  return p;
+}
+
+std::array<LegSetPoint, kLegs> stand_pose(const PlantParams& p) {
+  std::array<LegSetPoint, kLegs> s{};
+  for (auto& l : s) l = {{p.initial_hip1, p.initial_hip2, p.initial_knee}};
+  return s;
+}
+
+// A scripted trot: diagonal pairs (RF+LH, RH+LF) half a cycle apart at 2 Hz; hip2 swings +-0.08 rad
+// sinusoidally, the knee flexes up to 0.3 rad during the forward swing (while hip2 moves forward). Open loop:
+// it walks about 0.27 m/s and slowly turns (the diagonal pairs are not mirror images), so the distance is the
+// path length in the horizontal plane.
+std::array<LegSetPoint, kLegs> trot_pose(const PlantParams& p, double t) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double w = 2 * kPi * 2.0;  // 2 Hz
+  const double phase[kLegs] = {0, kPi, kPi, 0};  // RF, RH, LF, LH
+  std::array<LegSetPoint, kLegs> s{};
+  for (int l = 0; l < kLegs; ++l) {
+    const double a = w * t + phase[l];
+    s[static_cast<std::size_t>(l)] = {{p.initial_hip1, p.initial_hip2 + 0.08 * std::sin(a),
+                                       p.initial_knee + 0.3 * std::max(0.0, std::cos(a))}};
+  }
+  return s;
+}
+
+struct RunResult {
+  double rtf = 0;
+  double z_mean = 0;        // trunk height, mean over the last second (m)
+  double front_share = 0;   // front legs' share of the total vertical GRF, last second
+  double grf_sum = 0;       // total vertical GRF, mean over the last second (N)
+  double distance = 0;      // path length walked in the horizontal plane (m)
+  double dx = 0;            // net x travelled (m)
+  bool finite = true;
+};
+
+RunResult run(const Options& o, bool trot, int substeps) {
+  const PlantParams p = params_with(substeps);
+  Plant plant(o.urdf, p, terrain_param_table().defaults(), 60.0, 0.0);
+  const long ticks = std::lround(o.seconds * 60.0);
+  const long last_second = std::max(1L, ticks - 60);
+  RunResult r;
+  double z_sum = 0, front = 0, total = 0;
+  long n = 0;
+  double px = plant.sensors().body.x, py = plant.sensors().body.y;
+  const double x0 = px;
+  const auto t_start = std::chrono::steady_clock::now();
+  for (long k = 0; k < ticks; ++k) {
+    const double t = static_cast<double>(k) / 60.0;
+    const PlantSensors s = plant.step(trot ? trot_pose(p, t) : stand_pose(p));
+    r.distance += std::hypot(s.body.x - px, s.body.y - py);
+    px = s.body.x;
+    py = s.body.y;
+    if (k >= last_second) {
+      z_sum += s.body.z;
+      for (int l = 0; l < kLegs; ++l) {
+        total += s.legs[static_cast<std::size_t>(l)].grf;
+        if (l == 0 || l == 2) front += s.legs[static_cast<std::size_t>(l)].grf;
+      }
+      ++n;
+    }
+    if (!std::isfinite(s.body.z)) {
+      r.finite = false;
+      break;
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const PlantSensors end = plant.sensors();
+  r.rtf = plant.time() / wall;
+  r.z_mean = z_sum / static_cast<double>(std::max(1L, n));
+  r.front_share = total > 0 ? front / total : 0;
+  r.grf_sum = total / static_cast<double>(std::max(1L, n));
+  r.dx = end.body.x - x0;
+  return r;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void report_rtf(const Options& o, bool trot) {
+  std::vector<double> rtf;
+  RunResult last;
+  for (int i = 0; i < o.runs; ++i) {
+    last = run(o, trot, o.substeps);
+    rtf.push_back(last.rtf);
+  }
+  std::printf("%-6s RTF median %.1fx over %d runs of %.1f s (min %.1fx, max %.1fx)", trot ? "trot" : "stand",
+              median(rtf), o.runs, o.seconds, *std::min_element(rtf.begin(), rtf.end()),
+              *std::max_element(rtf.begin(), rtf.end()));
+  std::printf("  | last run: z %.4f m, sum GRF %.1f N, front share %.3f, walked %.3f m (net x %.3f m)%s\n",
+              last.z_mean, last.grf_sum, last.front_share, last.distance, last.dx, last.finite ? "" : "  NON-FINITE");
+}
+
+// Standing, sensors read on every physics step (control rate = physics rate, same step): per-foot GRF std over
+// t = 2..5 s, then a 20 N sideways push from t = 5 s and the trunk's drift speed over t = 6..9 s.
+void report_clean(const Options& o) {
+  const PlantParams base = params_with(o.substeps);
+  PlantParams p = base;
+  const int n = p.substeps;
+  p.substeps = 1;
+  const double rate = 60.0 * n;
+  Plant plant(o.urdf, p, terrain_param_table().defaults(), rate, 0.0);
+  const auto pose = stand_pose(base);
+  std::array<double, kLegs> sum{}, sum2{}, diff2{}, prev{};
+  long count = 0;
+  double ya = 0, yb = 0, xa = 0, xb = 0;
+  long na = 0, nb = 0;
+  const double m = plant.total_mass();
+  double tot_sum = 0;
+  for (long k = 0; plant.time() < 13.0 - 1e-9; ++k) {
+    const PlantSensors s = plant.step(pose);
+    if (s.t > 2.0 && s.t <= 5.0) {
+      double tot = 0;
+      for (std::size_t l = 0; l < kLegs; ++l) {
+        const double g = s.legs[l].grf;
+        sum[l] += g;
+        sum2[l] += g * g;
+        if (count > 0) diff2[l] += (g - prev[l]) * (g - prev[l]);
+        prev[l] = g;
+        tot += g;
+      }
+      tot_sum += tot;
+      ++count;
+    }
+    if (std::abs(s.t - 5.0) < 0.5 / rate) plant.set_trunk_force(0, 20, 0);
+    if (s.t > 7.0 && s.t <= 10.0) { ya += s.body.y; xa += s.body.x; ++na; }
+    if (s.t > 10.0 && s.t <= 13.0) { yb += s.body.y; xb += s.body.x; ++nb; }
+  }
+  std::printf("clean  standing, every physics step (h = %.3f ms), t = 2..5 s: total GRF %.2f N vs m g %.2f N (%.3f%%)\n",
+              1e3 * plant.physics_step(), tot_sum / static_cast<double>(count), m * base.gravity,
+              100 * (tot_sum / static_cast<double>(count) / (m * base.gravity) - 1));
+  for (int l = 0; l < kLegs; ++l) {
+    const double mean = sum[static_cast<std::size_t>(l)] / static_cast<double>(count);
+    const double var = sum2[static_cast<std::size_t>(l)] / static_cast<double>(count) - mean * mean;
+    std::printf("       %s GRF mean %.2f N, std %.3f N, rms change from one physics step to the next %.4f N\n",
+                kLegNames[static_cast<std::size_t>(l)], mean, std::sqrt(std::max(0.0, var)),
+                std::sqrt(diff2[static_cast<std::size_t>(l)] / static_cast<double>(count - 1)));
+  }
+  // Creep: the trunk's mean position over t = 7..10 s against 10..13 s, 3 s apart.
+  std::printf("creep  20 N sideways push from t = 5 s: drift between the means over 7..10 s and 10..13 s: "
+              "y %.5f m/s, x %.5f m/s\n",
+              (yb / static_cast<double>(nb) - ya / static_cast<double>(na)) / 3.0,
+              (xb / static_cast<double>(nb) - xa / static_cast<double>(na)) / 3.0);
+}
+
+void report_accuracy(const Options& o) {
+  const int n = o.substeps > 0 ? o.substeps : plant_param_table().defaults().substeps;
+  Options ten = o;
+  ten.seconds = 10;
+  const RunResult s1 = run(ten, false, n), s2 = run(ten, false, 2 * n);
+  const RunResult t1 = run(ten, true, n), t2 = run(ten, true, 2 * n);
+  auto pct = [](double a, double b) { return 100.0 * (b - a) / a; };
+  std::printf("accuracy  step %.3f ms vs halved %.3f ms:\n", 1e3 / (60.0 * n), 1e3 / (120.0 * n));
+  std::printf("  standing height %.5f vs %.5f m (%+.3f%%)\n", s1.z_mean, s2.z_mean, pct(s1.z_mean, s2.z_mean));
+  std::printf("  standing front GRF share %.4f vs %.4f (%+.3f%%)\n", s1.front_share, s2.front_share,
+              pct(s1.front_share, s2.front_share));
+  std::printf("  trot distance walked in %.0f s %.4f vs %.4f m (%+.2f%%); net x %.4f vs %.4f m (%+.2f%%)\n",
+              ten.seconds, t1.distance, t2.distance, pct(t1.distance, t2.distance), t1.dx, t2.dx, pct(t1.dx, t2.dx));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  bool seconds_given = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "plant_bench: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--mode") o.mode = next();
+    else if (a == "--seconds") { o.seconds = std::atof(next().c_str()); seconds_given = true; }
+    else if (a == "--runs") o.runs = std::atoi(next().c_str());
+    else if (a == "--substeps") o.substeps = std::atoi(next().c_str());
+    else if (a == "--urdf") o.urdf = next();
+    else if (a == "--set") {
+      const std::string kv = next();
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) {
+        std::fprintf(stderr, "plant_bench: --set wants key=value (a plant parameter), got '%s'\n", kv.c_str());
+        return 2;
+      }
+      o.sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    else {
+      std::fprintf(stderr, "usage: plant_bench [--mode stand|trot|clean|accuracy|all] [--seconds S] [--runs N] "
+                           "[--substeps N] [--urdf PATH] [--set key=value]...\n");
+      return a == "--help" ? 0 : 2;
+    }
+  }
+  (void)seconds_given;
+  if (o.runs < 1 || !(o.seconds > 0)) {
+    std::fprintf(stderr, "plant_bench: --runs must be >= 1 and --seconds > 0\n");
+    return 2;
+  }
+  g_options = o;
+  try {
+    if (o.mode == "stand" || o.mode == "all") report_rtf(o, false);
+    if (o.mode == "trot" || o.mode == "all") report_rtf(o, true);
+    if (o.mode == "clean" || o.mode == "all") report_clean(o);
+    if (o.mode == "accuracy" || o.mode == "all") report_accuracy(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "plant_bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,123 @@
+// The plant: the quadruped of robots/*.urdf in Simbody, stepped one control period at a time.
+// No DDS here: the simulator process (later) and in-process runs wrap this API.
+//
+//   Plant plant(urdf, plant_params, terrain_params, 60.0, 1.0);   // held in the air until t = 1 s
+//   PlantSensors s = plant.sensors();
+//   for (...) s = plant.step(set_points);                           // one control period; servos at physics rate
+//
+// Legs are RF, RH, LF, LH (in that order everywhere); joints per leg hip1, hip2, knee in the paper's signs
+// (hip1 + elevates, hip2 + forward, knee + flexes), the same for every leg (the URDF mirrors the axes).
+// World frame: z up, x forward, ground at z = 0. Deterministic: the same inputs give bit-identical outputs.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+
+#include "common/params.hpp"
+
+namespace neuroloco::sim {
+
+constexpr int kLegs = 4;
+constexpr std::array<const char*, kLegs> kLegNames{"RF", "RH", "LF", "LH"};
+
+struct PlantParams {
+  int substeps;                     // physics steps per control period (fixed-step semi-explicit Euler)
+  double gravity;                   // m/s^2
+  // Per-joint PD servo: tau = clamp(kp (q_set - q) - kd qd, +-effort) (N m/rad, N m s/rad); docs/plant.md.
+  double hip1_kp, hip1_kd, hip2_kp, hip2_kd, knee_kp, knee_kd;
+  double rotor_hip1, rotor_hip2, rotor_knee;  // reflected rotor inertia, kg m^2
+  double stop_stiffness, stop_damping;        // joint end stops: N m/rad, N m s/rad
+  double stop_linear_stiffness;               // prismatic (foot spring) end stops, N/m
+  double foot_stiffness, foot_damping;        // foot spring-damper, N/m, N s/m
+  double contact_modulus;          // Hertz plane-strain modulus E* (Pa): F = 4/3 E* sqrt(r) d^1.5
+  double contact_dissipation;      // Hunt-Crossley c (s/m): F = F_hertz (1 + 1.5 c d_dot)
+  double mu_static, mu_dynamic;    // friction coefficients (stick while |F_t| <= mu_s N, slide at mu_d N)
+  double tangent_stiffness;        // tangential spring from the touchdown anchor, N/m
+  double tangent_damping;          // tangential damper, N s/m
+  double contact_threshold;        // contact flag: vertical GRF above this, N
+  double hold_height;              // trunk origin height while held, m
+  double initial_hip1, initial_hip2, initial_knee;  // joint angles at t = 0 (and the first set point), rad
+  double grf_noise;                // sensor noise sigma on each GRF, N (seeded, per foot)
+  double attitude_noise;           // sensor noise sigma on roll and pitch, rad
+  int noise_seed;
+};
+const ParamTable<PlantParams>& plant_param_table();  // section "plant"
+
+struct TerrainParams {
+  bool obstacle;            // a box obstacle on the ground
+  double obstacle_height;   // m
+  double obstacle_distance; // x of its near face, m (the robot starts at x = 0 facing +x)
+  double obstacle_depth;    // extent along x, m
+  double obstacle_width;    // extent along y (centred on y = 0), m
+};
+const ParamTable<TerrainParams>& terrain_param_table();  // section "terrain"
+
+struct LegSetPoint {
+  double q[3];  // hip1, hip2, knee (rad, paper convention)
+};
+
+struct LegSensors {
+  double q[3], qd[3];     // joint angles (rad) and velocities (rad/s)
+  double tau[3];          // servo torques applied (N m)
+  double grf;             // vertical ground reaction force on the foot (N, continuous, >= 0 without noise)
+  bool contact;           // grf above plant.contact_threshold
+  double foot_clearance;  // the foot's lowest point above the surface under it (m; negative while penetrating)
+  double spring;          // foot spring compression (m)
+  bool enabled;           // false while the leg is limp
+};
+
+struct BodySensors {
+  double x, y, z;            // trunk origin in the world (m)
+  double roll, pitch, yaw;   // ZYX (yaw about z, then pitch about y, then roll about x), rad
+  double vx, vy, vz;         // trunk origin velocity, world frame (m/s)
+  double wx, wy, wz;         // trunk angular velocity, world frame (rad/s)
+  bool trunk_contact;        // a trunk contact sphere touches the ground or the obstacle
+};
+
+struct PlantSensors {
+  double t;   // simulated time, s
+  bool held;  // the trunk is still held in the air
+  std::array<LegSensors, kLegs> legs;
+  BodySensors body;
+};
+
+class Plant {
+ public:
+  // Builds the robot from `urdf_path`; the trunk is held fixed at plant.hold_height until `hold_until_s`
+  // (legs free), then released. hold_until_s <= 0: no hold, the robot starts standing on the ground at the
+  // initial pose. Throws (UrdfError, ParamError, std::invalid_argument) at setup with the offending values.
+  Plant(const std::string& urdf_path, const PlantParams& params, const TerrainParams& terrain,
+        double control_rate_hz = 60.0, double hold_until_s = 0.0);
+  ~Plant();
+  Plant(const Plant&) = delete;
+  Plant& operator=(const Plant&) = delete;
+
+  PlantSensors sensors() const;  // at the current time
+  // Advances one control period (substeps physics steps; servos evaluated every physics step). Set points are
+  // clamped into the joint ranges; a non-finite set point is ignored (the last one is held) and counted.
+  PlantSensors step(const std::array<LegSetPoint, kLegs>& set_points);
+
+  // A limp leg has no servo torque (its end stops and foot spring remain). Hold = keep sending the last set point.
+  void set_leg_enabled(int leg, bool enabled);
+  bool leg_enabled(int leg) const;
+  // A constant external force on the trunk's origin, world frame (N), e.g. a push; until changed.
+  void set_trunk_force(double fx, double fy, double fz);
+
+  double time() const;
+  double physics_step() const;   // s
+  double control_period() const; // s
+  double total_mass() const;     // kg, of the built model
+  long rejected_set_points() const;
+  const PlantParams& params() const;
+  const TerrainParams& terrain() const;
+
+  // Trunk mass properties of the built model (tests): mass (kg) and the COM in the trunk frame (m).
+  double trunk_mass() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace neuroloco::sim

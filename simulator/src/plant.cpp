@@ -1,0 +1,490 @@
+#include "simulator/plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "simulator/contact.hpp"
+#include "simulator/robot_model.hpp"
+#include "simulator/simbody_builder.hpp"
+
+namespace neuroloco::sim {
+
+using namespace SimTK;
+
+// ---------------------------------------------------------------------------------------------------------------
+// Parameters (declared once: key, default, range, units, meaning). Why these defaults: docs/plant.md.
+const ParamTable<PlantParams>& plant_param_table() {
+  using P = PlantParams;
+  static const ParamTable<P> t{
+      "plant",
+      {
+          {"substeps", &P::substeps, 12, 1, 256, "1",
+           "physics steps per control period (fixed-step semi-explicit Euler; 12 at 60 Hz = 1.39 ms)"},
+          {"gravity", &P::gravity, 9.81, 0, 20, "m/s^2", "gravitational acceleration"},
+          {"servo.hip1.kp", &P::hip1_kp, 150, 0, 5000, "N m/rad", "hip1 servo stiffness"},
+          {"servo.hip1.kd", &P::hip1_kd, 3, 0, 100, "N m s/rad", "hip1 servo damping"},
+          {"servo.hip2.kp", &P::hip2_kp, 400, 0, 5000, "N m/rad", "hip2 servo stiffness"},
+          {"servo.hip2.kd", &P::hip2_kd, 5, 0, 100, "N m s/rad", "hip2 servo damping"},
+          {"servo.knee.kp", &P::knee_kp, 400, 0, 5000, "N m/rad", "knee servo stiffness"},
+          {"servo.knee.kd", &P::knee_kd, 5, 0, 100, "N m s/rad", "knee servo damping"},
+          {"servo.rotor.hip1", &P::rotor_hip1, 0.004, 0, 0.1, "kg m^2", "hip1 reflected rotor inertia"},
+          {"servo.rotor.hip2", &P::rotor_hip2, 0.004, 0, 0.1, "kg m^2", "hip2 reflected rotor inertia"},
+          {"servo.rotor.knee", &P::rotor_knee, 0.009, 0, 0.1, "kg m^2", "knee reflected rotor inertia"},
+          {"stop.stiffness", &P::stop_stiffness, 10000, 0, 1e5, "N m/rad", "joint end-stop stiffness beyond the URDF range"},
+          {"stop.damping", &P::stop_damping, 2, 0, 100, "N m s/rad", "joint end-stop damping (only beyond the range)"},
+          {"stop.linear_stiffness", &P::stop_linear_stiffness, 40000, 0, 1e7, "N/m",
+           "prismatic (foot spring) end-stop stiffness beyond the URDF travel"},
+          {"foot.stiffness", &P::foot_stiffness, 20000, 1000, 1e6, "N/m", "foot spring stiffness (compression)"},
+          {"foot.damping", &P::foot_damping, 30, 0, 1000, "N s/m", "foot spring damping"},
+          {"contact.modulus", &P::contact_modulus, 2e6, 1e4, 1e9, "Pa",
+           "Hertz plane-strain modulus E* of foot and trunk contact"},
+          {"contact.dissipation", &P::contact_dissipation, 0.2, 0, 10, "s/m", "Hunt-Crossley dissipation c"},
+          {"contact.mu_static", &P::mu_static, 0.9, 0, 3, "1", "static friction coefficient (stick below mu_s N)"},
+          {"contact.mu_dynamic", &P::mu_dynamic, 0.8, 0, 3, "1", "dynamic friction coefficient (slide at mu_d N)"},
+          {"contact.tangent_stiffness", &P::tangent_stiffness, 5000, 10, 1e6, "N/m",
+           "tangential anchor spring (stiction)"},
+          {"contact.tangent_damping", &P::tangent_damping, 50, 0, 1e4, "N s/m", "tangential damper"},
+          {"contact.threshold", &P::contact_threshold, 1.0, 0, 1000, "N", "contact flag when the vertical GRF exceeds this"},
+          {"hold.height", &P::hold_height, 0.5, 0.05, 5, "m", "trunk origin height while held in the air"},
+          {"initial.hip1", &P::initial_hip1, 0.0, -3.2, 3.2, "rad", "initial hip1 angle (and first set point)"},
+          {"initial.hip2", &P::initial_hip2, -0.6, -3.2, 3.2, "rad", "initial hip2 angle (and first set point)"},
+          {"initial.knee", &P::initial_knee, 1.1, -3.2, 3.2, "rad", "initial knee angle (and first set point)"},
+          {"noise.grf", &P::grf_noise, 0, 0, 100, "N", "sigma of the seeded Gaussian noise on each foot's GRF"},
+          {"noise.attitude", &P::attitude_noise, 0, 0, 0.5, "rad", "sigma of the seeded Gaussian noise on roll, pitch"},
+          {"noise.seed", &P::noise_seed, 1, 0, 2147483647, "1", "seed of the sensor noise"},
+      },
+      [](const P& p) {
+        if (p.mu_dynamic > p.mu_static)
+          throw ParamError("plant.contact.mu_dynamic = " + format_number(p.mu_dynamic) +
+                           " must not exceed plant.contact.mu_static = " + format_number(p.mu_static));
+      }};
+  return t;
+}
+
+const ParamTable<TerrainParams>& terrain_param_table() {
+  using T = TerrainParams;
+  static const ParamTable<T> t{
+      "terrain",
+      {
+          {"obstacle.enabled", &T::obstacle, 0, 0, 1, "bool", "a box obstacle on the ground ahead"},
+          {"obstacle.height", &T::obstacle_height, 0.092, 0.001, 1, "m", "box height (default: a third of the calf)"},
+          {"obstacle.distance", &T::obstacle_distance, 1.0, -10, 100, "m", "x of the box's near face (robot starts at x = 0)"},
+          {"obstacle.depth", &T::obstacle_depth, 0.5, 0.01, 100, "m", "box extent along x"},
+          {"obstacle.width", &T::obstacle_width, 2.0, 0.01, 100, "m", "box extent along y, centred on y = 0"},
+      }};
+  return t;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+namespace {
+
+constexpr const char* kJointSuffix[3] = {"_hip1", "_hip2", "_knee"};
+constexpr const char* kSpringSuffix = "_foot_spring";
+constexpr const char* kFootSuffix = "_foot";
+
+struct Servo {
+  int q, u;                  // indices into the state's Q and U
+  double kp, kd, effort, vmax, lower, upper;
+  double set;                // set point, rad (within [lower, upper])
+  bool enabled = true;
+};
+
+struct Stop {  // end stops of every moving joint: one-sided spring-damper beyond [lower, upper]
+  int q, u;
+  double lower, upper, k, c;
+};
+
+struct Spring {  // foot spring-damper on a prismatic joint: F = -k q - c qd (q = compression, rest at 0)
+  int q, u;
+  double k, c;
+};
+
+struct Sphere {
+  MobilizedBodyIndex body;
+  Vec3 center_B;
+  double r;
+  int leg;      // 0..3 for a foot, -1 otherwise
+  bool trunk;   // on the floating base
+};
+
+// Servo torque: tau = kp (q_set - q) - kd qd, clipped to the effort limit; at the velocity limit the motor
+// gives no torque that would speed the joint up further (a flat-then-zero torque-speed curve).
+double servo_torque(const Servo& s, double q, double qd) {
+  if (!s.enabled) return 0;
+  double tau = s.kp * (s.set - q) - s.kd * qd;
+  if (s.effort > 0) tau = std::clamp(tau, -s.effort, s.effort);
+  if (s.vmax > 0 && std::abs(qd) >= s.vmax && tau * qd > 0) tau = 0;
+  return tau;
+}
+
+double stop_force(const Stop& s, double q, double qd) {
+  if (q > s.upper) return std::min(0.0, -s.k * (q - s.upper) - s.c * qd);
+  if (q < s.lower) return std::max(0.0, -s.k * (q - s.lower) - s.c * qd);
+  return 0;
+}
+
+}  // namespace
+
+// Everything that acts on the robot besides gravity, evaluated once per physics step (so the servos run at the
+// physics rate): servos, end stops, foot springs, contacts, the external trunk force. The tangent (stiction)
+// states are the plant's: calcForce reads `cur` and writes the proposed `next`; the plant commits after a step.
+class PlantForce : public Force::Custom::Implementation {
+ public:
+  PlantForce(const SimbodyMatterSubsystem& matter) : matter_(matter) {}
+
+  void calcForce(const State& state, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&,
+                 Vector& mobilityForces) const override {
+    const Vector& q = state.getQ();
+    const Vector& u = state.getU();
+    for (const auto& s : servos) mobilityForces[s.u] += servo_torque(s, q[s.q], u[s.u]);
+    for (const auto& s : stops) mobilityForces[s.u] += stop_force(s, q[s.q], u[s.u]);
+    for (const auto& s : springs) mobilityForces[s.u] += -s.k * q[s.q] - s.c * u[s.u];
+    contacts(state, &bodyForces, next);
+    if (push != Vec3(0)) bodyForces[root][1] += push;
+  }
+  Real calcPotentialEnergy(const State&) const override { return 0; }
+
+  // Contact forces at `state` from the current tangent states; applies them if bodyForces is given, writes the
+  // proposed tangent states into `nxt`, and the per-foot vertical GRF and the trunk flag into grf / trunk_hit.
+  void contacts(const State& state, Vector_<SpatialVec>* bodyForces, std::vector<TangentState>& nxt) const {
+    for (double& g : grf) g = 0;
+    trunk_hit = false;
+    for (std::size_t i = 0; i < spheres.size(); ++i) {
+      const Sphere& sp = spheres[i];
+      const MobilizedBody& mb = matter_.getMobilizedBody(sp.body);
+      const Transform& X_GB = mb.getBodyTransform(state);
+      const Vec3 c = X_GB * sp.center_B;
+      SurfaceContact k[kSurfaces];
+      bool hit[kSurfaces] = {ground_contact(c, sp.r, k[0]), terrain.has_box && box_contact(c, sp.r, terrain.box, k[1])};
+      for (int s = 0; s < kSurfaces; ++s) {
+        const std::size_t ti = i * kSurfaces + static_cast<std::size_t>(s);
+        if (!hit[s]) {
+          nxt[ti] = TangentState{};
+          continue;
+        }
+        const SpatialVec& V = mb.getBodyVelocity(state);
+        const Vec3 r = k[s].point - X_GB.p();
+        const Vec3 v = V[1] + V[0] % r;  // velocity of the body's material point at the contact
+        const Vec3 f = contact_force(k[s], v, sp.r, model, cur[ti], h, nxt[ti]);
+        if (bodyForces) {
+          (*bodyForces)[sp.body][0] += r % f;
+          (*bodyForces)[sp.body][1] += f;
+        }
+        if (sp.leg >= 0) grf[static_cast<std::size_t>(sp.leg)] += f[2];
+        if (sp.trunk) trunk_hit = true;
+      }
+    }
+  }
+
+  std::vector<Servo> servos;  // leg-major: leg * 3 + joint
+  std::vector<Stop> stops;
+  std::vector<Spring> springs;
+  std::vector<Sphere> spheres;
+  TerrainGeometry terrain;
+  ContactModel model{};
+  double h = 0;
+  MobilizedBodyIndex root;
+  Vec3 push = Vec3(0);
+  std::vector<TangentState> cur;           // per sphere x surface, at the start of the step
+  mutable std::vector<TangentState> next;  // proposed by the last evaluation
+  mutable std::array<double, kLegs> grf{};
+  mutable bool trunk_hit = false;
+
+ private:
+  const SimbodyMatterSubsystem& matter_;
+};
+
+struct Plant::Impl {
+  PlantParams p;
+  TerrainParams terrain;
+  double rate = 60;
+  double hold_until = 0;
+  double h = 0;
+  long tick = 0;
+  long rejected = 0;
+  bool held = false;
+  std::unique_ptr<SimbodyModel> model;
+  PlantForce* force = nullptr;  // owned by the force subsystem
+  State state;
+  int root_q = 0;  // first q of the floating base (quaternion w x y z, then position)
+  std::array<int, kLegs> spring_q{};
+  std::array<bool, kLegs> has_spring{};
+  Vector udot, qdot, u_new;  // scratch, sized once
+  std::mt19937_64 rng;
+  std::array<double, kLegs> grf_noise{};
+  double roll_noise = 0, pitch_noise = 0;
+
+  void draw_noise() {
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (double& g : grf_noise) g = p.grf_noise > 0 ? p.grf_noise * n(rng) : 0;
+    roll_noise = p.attitude_noise > 0 ? p.attitude_noise * n(rng) : 0;
+    pitch_noise = p.attitude_noise > 0 ? p.attitude_noise * n(rng) : 0;
+  }
+
+  // One physics step of fixed-step semi-explicit (symplectic) Euler:
+  //   u(n+1) = u(n) + h udot(q(n), u(n));   q(n+1) = q(n) + h N(q(n)) u(n+1);  quaternion renormalised.
+  // The same scheme as Simbody's SemiExplicitEulerIntegrator, without its per-step bookkeeping; the locked base
+  // (held phase) has udot = 0 and u = 0, so it stays put.
+  void physics_step(double t_next) {
+    MultibodySystem& sys = model->system;
+    sys.realize(state, Stage::Acceleration);
+    udot = state.getUDot();
+    {
+      const Vector& u = state.getU();
+      for (int i = 0; i < u.size(); ++i) u_new[i] = u[i] + h * udot[i];
+    }
+    state.updU() = u_new;
+    model->matter.multiplyByN(state, false, u_new, qdot);  // N(q) depends on q only: Position stage is valid
+    Vector& q = state.updQ();
+    for (int i = 0; i < q.size(); ++i) q[i] += h * qdot[i];
+    double n2 = 0;
+    for (int i = 0; i < 4; ++i) n2 += q[root_q + i] * q[root_q + i];
+    const double inv = 1.0 / std::sqrt(n2);
+    for (int i = 0; i < 4; ++i) q[root_q + i] *= inv;
+    state.setTime(t_next);
+    std::swap(force->cur, force->next);
+  }
+};
+
+Plant::Plant(const std::string& urdf_path, const PlantParams& params, const TerrainParams& terrain,
+             double control_rate_hz, double hold_until_s)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  plant_param_table().check(params);
+  terrain_param_table().check(terrain);
+  if (!(control_rate_hz > 0 && control_rate_hz <= 10000))
+    throw std::invalid_argument("plant: control rate " + format_number(control_rate_hz) + " Hz must be in (0, 10000]");
+  if (!std::isfinite(hold_until_s)) throw std::invalid_argument("plant: hold_until must be finite");
+  m.p = params;
+  m.terrain = terrain;
+  m.rate = control_rate_hz;
+  m.hold_until = hold_until_s;
+  m.h = 1.0 / (control_rate_hz * params.substeps);
+  // Stability of semi-explicit Euler on this model (docs/plant.md): servo damping x step below about 0.0105.
+  const double kd_max = std::max({params.hip1_kd, params.hip2_kd, params.knee_kd});
+  if (kd_max * m.h > 0.0125)
+    throw std::invalid_argument("plant: servo kd " + format_number(kd_max) + " N m s/rad with a physics step of " +
+                                format_number(m.h) + " s gives kd*h = " + format_number(kd_max * m.h) +
+                                " > 0.0125: the integrator goes unstable; raise plant.substeps or lower kd");
+
+  const RobotDesc robot = load_urdf(urdf_path);
+  BuildOptions opt;
+  const double rotor[3] = {params.rotor_hip1, params.rotor_hip2, params.rotor_knee};
+  for (const char* leg : kLegNames)
+    for (int j = 0; j < 3; ++j) {
+      const std::string name = std::string(leg) + kJointSuffix[j];
+      if (!robot.has_joint(name))
+        throw UrdfError(urdf_path + ": the plant needs joint '" + name + "' (legs " +
+                        "RF, RH, LF, LH with joints <leg>_hip1, <leg>_hip2, <leg>_knee)");
+      const JointType type = robot.joint(name).type;
+      if (type != JointType::Revolute && type != JointType::Continuous)
+        throw UrdfError(urdf_path + ": joint '" + name + "' must be revolute or continuous, not " + to_string(type));
+      opt.rotor_inertia[name] = rotor[j];
+    }
+  m.model = build_simbody(robot, opt);
+  SimbodyModel& sm = *m.model;
+  Force::Gravity(sm.forces, sm.matter, -ZAxis, params.gravity);
+  m.force = new PlantForce(sm.matter);
+  Force::Custom(sm.forces, m.force);  // the subsystem owns it
+  PlantForce& f = *m.force;
+
+  m.state = sm.system.realizeTopology();
+  sm.system.realizeModel(m.state);
+  const int q0 = m.state.getQStart(sm.matter.getMySubsystemIndex());
+  const int u0 = m.state.getUStart(sm.matter.getMySubsystemIndex());
+  auto qi = [&](MobilizedBodyIndex b) { return q0 + sm.matter.getMobilizedBody(b).getFirstQIndex(m.state); };
+  auto ui = [&](MobilizedBodyIndex b) { return u0 + sm.matter.getMobilizedBody(b).getFirstUIndex(m.state); };
+  m.root_q = qi(sm.root);
+
+  const double kp[3] = {params.hip1_kp, params.hip2_kp, params.knee_kp};
+  const double kd[3] = {params.hip1_kd, params.hip2_kd, params.knee_kd};
+  const double q_init[3] = {params.initial_hip1, params.initial_hip2, params.initial_knee};
+  for (int leg = 0; leg < kLegs; ++leg)
+    for (int j = 0; j < 3; ++j) {
+      const BuiltJoint& bj = sm.joint(std::string(kLegNames[static_cast<std::size_t>(leg)]) + kJointSuffix[j]);
+      Servo s{qi(bj.body), ui(bj.body), kp[j], kd[j], bj.effort, bj.velocity, bj.lower, bj.upper, 0, true};
+      s.set = std::clamp(q_init[j], bj.lower, bj.upper);
+      f.servos.push_back(s);
+      sm.matter.getMobilizedBody(bj.body).setOneQ(m.state, 0, s.set);
+    }
+  for (const auto& bj : sm.joints) {
+    const bool prismatic = bj.type == JointType::Prismatic;
+    if (bj.type == JointType::Continuous) continue;
+    f.stops.push_back({qi(bj.body), ui(bj.body), bj.lower, bj.upper,
+                       prismatic ? params.stop_linear_stiffness : params.stop_stiffness,
+                       prismatic ? 0.0 : params.stop_damping});
+  }
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const std::string name = std::string(kLegNames[static_cast<std::size_t>(leg)]) + kSpringSuffix;
+    for (const auto& bj : sm.joints)
+      if (bj.name == name) {
+        if (bj.type != JointType::Prismatic)
+          throw UrdfError(urdf_path + ": joint '" + name + "' must be prismatic (the foot spring)");
+        f.springs.push_back({qi(bj.body), ui(bj.body), params.foot_stiffness, params.foot_damping});
+        m.spring_q[static_cast<std::size_t>(leg)] = qi(bj.body);
+        m.has_spring[static_cast<std::size_t>(leg)] = true;
+      }
+  }
+  for (const auto& s : sm.spheres) {
+    int leg = -1;
+    for (int l = 0; l < kLegs; ++l)
+      if (s.link == std::string(kLegNames[static_cast<std::size_t>(l)]) + kFootSuffix) leg = l;
+    f.spheres.push_back({s.body, s.center_B, s.radius, leg, s.body == sm.root});
+  }
+  for (int l = 0; l < kLegs; ++l) {
+    bool found = false;
+    for (const auto& s : f.spheres) found = found || s.leg == l;
+    if (!found)
+      throw UrdfError(urdf_path + ": link '" + std::string(kLegNames[static_cast<std::size_t>(l)]) + kFootSuffix +
+                      "' needs a <collision><sphere> (the foot)");
+  }
+  f.terrain.has_box = terrain.obstacle;
+  f.terrain.box = Box{Vec3(terrain.obstacle_distance, -terrain.obstacle_width / 2, 0),
+                      Vec3(terrain.obstacle_distance + terrain.obstacle_depth, terrain.obstacle_width / 2,
+                           terrain.obstacle_height)};
+  f.model = {params.contact_modulus, params.contact_dissipation, params.mu_static, params.mu_dynamic,
+             params.tangent_stiffness, params.tangent_damping};
+  f.h = m.h;
+  f.root = sm.root;
+  f.cur.assign(f.spheres.size() * kSurfaces, TangentState{});
+  f.next = f.cur;
+
+  // Initial placement: trunk level at hold.height; without a hold, lowered until the lowest contact sphere
+  // touches the terrain under it (the robot starts standing at the initial pose).
+  const MobilizedBody& base = sm.matter.getMobilizedBody(sm.root);
+  base.setQToFitTranslation(m.state, Vec3(0, 0, params.hold_height));
+  m.held = hold_until_s > 0;
+  if (!m.held) {
+    sm.system.realize(m.state, Stage::Position);
+    double gap = 1e9;
+    for (const auto& s : f.spheres)
+      gap = std::min(gap, clearance(sm.matter.getMobilizedBody(s.body).getBodyTransform(m.state) * s.center_B, s.r,
+                                    f.terrain));
+    base.setQToFitTranslation(m.state, Vec3(0, 0, params.hold_height - gap));
+  } else {
+    base.lock(m.state, Motion::Position);
+  }
+  sm.system.realize(m.state, Stage::Velocity);
+  m.udot.resize(m.state.getNU());
+  m.u_new.resize(m.state.getNU());
+  m.qdot.resize(m.state.getNQ());
+  m.rng.seed(static_cast<std::uint64_t>(params.noise_seed));
+  m.draw_noise();
+}
+
+Plant::~Plant() = default;
+
+PlantSensors Plant::step(const std::array<LegSetPoint, kLegs>& set_points) {
+  Impl& m = *impl_;
+  PlantForce& f = *m.force;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const LegSetPoint& sp = set_points[static_cast<std::size_t>(leg)];
+    if (!(std::isfinite(sp.q[0]) && std::isfinite(sp.q[1]) && std::isfinite(sp.q[2]))) {
+      ++m.rejected;  // hold the last set point
+      continue;
+    }
+    for (int j = 0; j < 3; ++j) {
+      Servo& s = f.servos[static_cast<std::size_t>(leg * 3 + j)];
+      s.set = std::clamp(sp.q[j], s.lower, s.upper);
+    }
+  }
+  m.state.invalidateAllCacheAtOrAbove(Stage::Dynamics);  // the forces' inputs changed
+  const double t0 = static_cast<double>(m.tick) / m.rate;
+  if (m.held && t0 >= m.hold_until - 1e-9) {
+    m.model->matter.getMobilizedBody(m.model->root).unlock(m.state);  // release: an Instance-stage change
+    m.held = false;
+  }
+  for (int k = 1; k <= m.p.substeps; ++k)
+    m.physics_step(t0 + static_cast<double>(k) / (m.rate * m.p.substeps));
+  ++m.tick;
+  m.state.setTime(static_cast<double>(m.tick) / m.rate);  // exact tick time, no accumulated rounding
+  m.draw_noise();
+  return sensors();
+}
+
+PlantSensors Plant::sensors() const {
+  const Impl& m = *impl_;
+  const PlantForce& f = *m.force;
+  const SimbodyModel& sm = *m.model;
+  sm.system.realize(m.state, Stage::Velocity);
+  PlantSensors out{};
+  out.t = m.state.getTime();
+  out.held = m.held;
+  const Vector& q = m.state.getQ();
+  const Vector& u = m.state.getU();
+  static thread_local std::vector<TangentState> scratch;
+  scratch.resize(f.cur.size());
+  f.contacts(m.state, nullptr, scratch);
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const std::size_t l = static_cast<std::size_t>(leg);
+    LegSensors& s = out.legs[l];
+    for (int j = 0; j < 3; ++j) {
+      const Servo& sv = f.servos[static_cast<std::size_t>(leg * 3 + j)];
+      s.q[j] = q[sv.q];
+      s.qd[j] = u[sv.u];
+      s.tau[j] = servo_torque(sv, q[sv.q], u[sv.u]);
+    }
+    s.enabled = f.servos[l * 3].enabled;
+    s.grf = f.grf[l] + m.grf_noise[l];
+    s.contact = f.grf[l] > m.p.contact_threshold;
+    s.spring = m.has_spring[l] ? q[m.spring_q[l]] : 0;
+    s.foot_clearance = 1e9;
+    for (const auto& sp : f.spheres)
+      if (sp.leg == leg)
+        s.foot_clearance = std::min(
+            s.foot_clearance, clearance(sm.matter.getMobilizedBody(sp.body).getBodyTransform(m.state) * sp.center_B,
+                                        sp.r, f.terrain));
+  }
+  const MobilizedBody& base = sm.matter.getMobilizedBody(sm.root);
+  const Transform& X = base.getBodyTransform(m.state);
+  const SpatialVec& V = base.getBodyVelocity(m.state);
+  BodySensors& b = out.body;
+  b.x = X.p()[0];
+  b.y = X.p()[1];
+  b.z = X.p()[2];
+  // ZYX angles: R = Rz(yaw) Ry(pitch) Rx(roll).
+  const Vec3 ypr = X.R().convertThreeAxesRotationToThreeAngles(BodyRotationSequence, ZAxis, YAxis, XAxis);
+  b.yaw = ypr[0];
+  b.pitch = ypr[1] + m.pitch_noise;
+  b.roll = ypr[2] + m.roll_noise;
+  b.wx = V[0][0];
+  b.wy = V[0][1];
+  b.wz = V[0][2];
+  b.vx = V[1][0];
+  b.vy = V[1][1];
+  b.vz = V[1][2];
+  b.trunk_contact = f.trunk_hit;
+  return out;
+}
+
+void Plant::set_leg_enabled(int leg, bool enabled) {
+  if (leg < 0 || leg >= kLegs) throw std::out_of_range("plant: leg index " + std::to_string(leg) + " not in 0..3");
+  for (int j = 0; j < 3; ++j) impl_->force->servos[static_cast<std::size_t>(leg * 3 + j)].enabled = enabled;
+  impl_->state.invalidateAllCacheAtOrAbove(Stage::Dynamics);
+}
+bool Plant::leg_enabled(int leg) const {
+  if (leg < 0 || leg >= kLegs) throw std::out_of_range("plant: leg index " + std::to_string(leg) + " not in 0..3");
+  return impl_->force->servos[static_cast<std::size_t>(leg * 3)].enabled;
+}
+void Plant::set_trunk_force(double fx, double fy, double fz) {
+  impl_->force->push = Vec3(fx, fy, fz);
+  impl_->state.invalidateAllCacheAtOrAbove(Stage::Dynamics);
+}
+double Plant::time() const { return impl_->state.getTime(); }
+double Plant::physics_step() const { return impl_->h; }
+double Plant::control_period() const { return 1.0 / impl_->rate; }
+double Plant::total_mass() const {
+  impl_->model->system.realize(impl_->state, Stage::Position);
+  return impl_->model->matter.calcSystemMass(impl_->state);
+}
+double Plant::trunk_mass() const {
+  return impl_->model->matter.getMobilizedBody(impl_->model->root).getBodyMass(impl_->state);
+}
+long Plant::rejected_set_points() const { return impl_->rejected; }
+const PlantParams& Plant::params() const { return impl_->p; }
+const TerrainParams& Plant::terrain() const { return impl_->terrain; }
+
+}  // namespace neuroloco::sim

@@ -1,0 +1,393 @@
+// The plant's physics: standing force balance, the held phase, the obstacle, limits, robustness, determinism.
+// Assertions are physical properties, never timing.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <random>
+
+#include "simulator/contact.hpp"
+#include "simulator/plant.hpp"
+#include "simulator/robot_model.hpp"
+
+using namespace neuroloco;
+using namespace neuroloco::sim;
+
+namespace {
+
+const std::string kRobot = std::string(NEUROLOCO_ROBOTS_DIR) + "/laikago_like.urdf";
+
+PlantParams defaults() { return plant_param_table().defaults(); }
+TerrainParams flat() { return terrain_param_table().defaults(); }
+
+std::array<LegSetPoint, kLegs> pose(const PlantParams& p) {
+  std::array<LegSetPoint, kLegs> s{};
+  for (auto& l : s) l = {{p.initial_hip1, p.initial_hip2, p.initial_knee}};
+  return s;
+}
+
+double total_grf(const PlantSensors& s) {
+  double g = 0;
+  for (const auto& l : s.legs) g += l.grf;
+  return g;
+}
+
+bool all_finite(const PlantSensors& s) {
+  bool ok = std::isfinite(s.t);
+  const BodySensors& b = s.body;
+  for (double v : {b.x, b.y, b.z, b.roll, b.pitch, b.yaw, b.vx, b.vy, b.vz, b.wx, b.wy, b.wz}) ok = ok && std::isfinite(v);
+  for (const auto& l : s.legs) {
+    for (int j = 0; j < 3; ++j) ok = ok && std::isfinite(l.q[j]) && std::isfinite(l.qd[j]) && std::isfinite(l.tau[j]);
+    ok = ok && std::isfinite(l.grf) && std::isfinite(l.foot_clearance) && std::isfinite(l.spring);
+  }
+  return ok;
+}
+
+}  // namespace
+
+TEST(Plant, TotalMassIsTheUrdfSum) {
+  Plant plant(kRobot, defaults(), flat(), 60, 0);
+  EXPECT_NEAR(plant.total_mass(), load_urdf(kRobot).total_mass(), 1e-12);
+  EXPECT_NEAR(plant.total_mass(), 28.2, 1e-9);
+  EXPECT_NEAR(plant.physics_step(), 1.0 / (60.0 * defaults().substeps), 1e-15);
+}
+
+TEST(Plant, StandsStillUnderTheServos) {
+  const PlantParams p = defaults();
+  Plant plant(kRobot, p, flat(), 60, 0);
+  const double mg = plant.total_mass() * p.gravity;
+  double z_min = 1e9, z_max = -1e9, x0 = 0, y0 = 0;
+  for (int k = 0; k < 7 * 60; ++k) {
+    const PlantSensors s = plant.step(pose(p));
+    if (s.t < 2.0) continue;  // settling after the start on the ground (a slow, lightly damped rocking)
+    if (k == 120) {
+      x0 = s.body.x;
+      y0 = s.body.y;
+    }
+    const double sum = total_grf(s);
+    ASSERT_NEAR(sum, mg, 0.02 * mg) << "t " << s.t;  // sum of vertical GRF = m g within 2%, every tick
+    for (const auto& l : s.legs) {
+      EXPECT_GT(l.grf, 0.18 * sum) << "t " << s.t;  // each foot roughly a quarter
+      EXPECT_LT(l.grf, 0.32 * sum) << "t " << s.t;
+      EXPECT_TRUE(l.contact);
+      EXPECT_LT(l.foot_clearance, 0);  // pressed into the ground a little
+      EXPECT_GT(l.foot_clearance, -0.006);
+      EXPECT_GT(l.spring, 0);  // the foot spring carries the load
+    }
+    z_min = std::min(z_min, s.body.z);
+    z_max = std::max(z_max, s.body.z);
+    EXPECT_FALSE(s.body.trunk_contact);
+  }
+  EXPECT_LT(z_max - z_min, 0.005);  // trunk height constant within 5 mm over 5 s
+  const PlantSensors end = plant.sensors();
+  EXPECT_NEAR(end.body.x, x0, 0.003);  // no creep
+  EXPECT_NEAR(end.body.y, y0, 0.003);
+  EXPECT_NEAR(end.body.roll, 0, 0.01);
+  EXPECT_NEAR(end.body.pitch, 0, 0.02);
+}
+
+TEST(Plant, DoesNotCreepUnderASidewaysPush) {
+  const PlantParams p = defaults();
+  Plant plant(kRobot, p, flat(), 60, 0);
+  for (int k = 0; k < 60; ++k) plant.step(pose(p));
+  plant.set_trunk_force(0, 20, 0);  // 20 N sideways, constant
+  double y_a = 0, y_b = 0;
+  for (int k = 0; k < 7 * 60; ++k) {
+    const PlantSensors s = plant.step(pose(p));
+    if (k >= 60 && k < 240) y_a += s.body.y / 180;   // mean over 2..4 s after the push
+    if (k >= 240) y_b += s.body.y / 180;             // mean over 5..8 s
+  }
+  // The trunk leans over elastically (mm) but the feet stick: the mean position does not drift.
+  EXPECT_LT(std::abs(y_b - y_a), 0.002);
+  EXPECT_LT(std::abs(y_b), 0.03);
+}
+
+TEST(Plant, HeldPhaseThenLandsAndSettles) {
+  const PlantParams p = defaults();
+  const double drop = 0.5;
+  Plant plant(kRobot, p, flat(), 60, drop);
+  const PlantSensors s0 = plant.sensors();
+  EXPECT_TRUE(s0.held);
+  EXPECT_DOUBLE_EQ(s0.body.z, p.hold_height);
+  std::array<LegSetPoint, kLegs> wiggle = pose(p);
+  for (int k = 0; k < 30; ++k) {  // legs move freely while the trunk stays put
+    for (auto& l : wiggle) l.q[1] = p.initial_hip2 + 0.3 * std::sin(k * 0.3);
+    const PlantSensors s = plant.step(wiggle);
+    if (s.t < drop - 1e-9) {
+      EXPECT_TRUE(s.held);
+      EXPECT_EQ(s.body.x, s0.body.x);
+      EXPECT_EQ(s.body.y, s0.body.y);
+      EXPECT_EQ(s.body.z, s0.body.z);
+      EXPECT_EQ(s.body.pitch, s0.body.pitch);
+      EXPECT_EQ(s.body.vz, 0);
+      EXPECT_EQ(total_grf(s), 0);  // feet in the air
+    }
+  }
+  // Released at t = 0.5 s: falls, lands, settles to standing.
+  const double mg = plant.total_mass() * p.gravity;
+  bool fell = false, touched = false;
+  PlantSensors s{};
+  for (int k = 0; k < 4 * 60; ++k) {
+    s = plant.step(pose(p));
+    EXPECT_FALSE(s.held);
+    fell = fell || s.body.vz < -0.3;
+    touched = touched || total_grf(s) > 0.5 * mg;
+  }
+  EXPECT_TRUE(fell);
+  EXPECT_TRUE(touched);
+  EXPECT_NEAR(total_grf(s), mg, 0.02 * mg);
+  EXPECT_NEAR(s.body.vz, 0, 0.01);
+  EXPECT_GT(s.body.z, 0.38);
+  EXPECT_LT(s.body.z, p.hold_height);
+  EXPECT_FALSE(s.body.trunk_contact);
+}
+
+TEST(Plant, FeetOnTheBoxCarryLoadAndDoNotSinkThrough) {
+  // Dropped from the held phase onto a 92 mm box under all four feet: the feet land on the top face, carry the
+  // weight, and stay on it (they do not sink through).
+  PlantParams p = defaults();
+  p.hold_height = 0.6;
+  TerrainParams t = flat();
+  t.obstacle = true;
+  t.obstacle_distance = -0.5;
+  t.obstacle_depth = 1.0;
+  t.obstacle_width = 1.0;
+  Plant plant(kRobot, p, t, 60, 0.3);
+  PlantSensors s{};
+  for (int k = 0; k < 4 * 60; ++k) {
+    s = plant.step(pose(p));
+    // The landing impact (a 90 mm fall) presses the feet about 1 cm in for a moment; never through.
+    for (const auto& l : s.legs) EXPECT_GT(l.foot_clearance, -0.015) << "t " << s.t;
+  }
+  const double mg = plant.total_mass() * p.gravity;
+  EXPECT_NEAR(total_grf(s), mg, 0.02 * mg);
+  for (const auto& l : s.legs) {
+    EXPECT_TRUE(l.contact);
+    EXPECT_GT(l.grf, 0.18 * mg);
+    EXPECT_LT(l.foot_clearance, 0);
+    EXPECT_GT(l.foot_clearance, -0.006);
+  }
+  // Standing about 0.42 m above the box top.
+  EXPECT_GT(s.body.z, t.obstacle_height + 0.40);
+  EXPECT_LT(s.body.z, t.obstacle_height + 0.44);
+  EXPECT_FALSE(s.body.trunk_contact);
+}
+
+TEST(Plant, StepsOntoTheBoxEdgeWithoutFallingIn) {
+  // Front feet put down just past the box's near edge carry load on its top face.
+  const PlantParams p = defaults();
+  TerrainParams t = flat();
+  t.obstacle = true;
+  t.obstacle_distance = 0.2;  // front feet at x ~ 0.24: 40 mm onto the top
+  t.obstacle_depth = 0.4;
+  t.obstacle_width = 1.0;
+  t.obstacle_height = 0.02;  // a low step so the rigid stance pose stays balanced
+  Plant plant(kRobot, p, t, 60, 0);
+  PlantSensors s{};
+  for (int k = 0; k < 2 * 60; ++k) s = plant.step(pose(p));
+  for (int l : {0, 2}) {
+    EXPECT_TRUE(s.legs[static_cast<std::size_t>(l)].contact);
+    EXPECT_GT(s.legs[static_cast<std::size_t>(l)].grf, 40);
+    EXPECT_GT(s.legs[static_cast<std::size_t>(l)].foot_clearance, -0.008);
+  }
+}
+
+TEST(Plant, TrunkHitsTheBoxAndTheGroundInsteadOfPassingThrough) {
+  const PlantParams p = defaults();
+  TerrainParams t = flat();
+  t.obstacle = true;
+  t.obstacle_distance = -0.35;  // a box under the whole trunk (and the feet)
+  t.obstacle_depth = 0.7;
+  Plant plant(kRobot, p, t, 60, 0);
+  for (int l = 0; l < kLegs; ++l) plant.set_leg_enabled(l, false);  // limp: the robot collapses
+  PlantSensors s{};
+  bool hit = false;
+  for (int k = 0; k < 3 * 60; ++k) {
+    s = plant.step(pose(p));
+    hit = hit || s.body.trunk_contact;
+    EXPECT_GT(s.body.z, 0.0);
+  }
+  EXPECT_TRUE(hit);
+  EXPECT_TRUE(s.body.trunk_contact);
+  // Resting on the 92 mm box: trunk spheres (30 mm, 50 mm below the origin) on its top.
+  EXPECT_GT(s.body.z, t.obstacle_height + 0.05);
+  for (const auto& l : s.legs)
+    for (double tau : l.tau) EXPECT_EQ(tau, 0);
+}
+
+TEST(Plant, JointAndTorqueLimitsHoldUnderExtremeSetPoints) {
+  const RobotDesc robot = load_urdf(kRobot);
+  const PlantParams p = defaults();
+  double worst = 0;
+  for (double hold : {10.0, 0.0}) {  // flailing in the air, then on the ground
+    Plant plant(kRobot, p, flat(), 60, hold);
+    for (int k = 0; k < 6 * 60; ++k) {
+      const double sign = (k / 30) % 2 ? 1.0 : -1.0;  // slam from one extreme to the other every 0.5 s
+      std::array<LegSetPoint, kLegs> sp{};
+      for (auto& l : sp) l = {{10 * sign, -10 * sign, 10 * sign}};
+      const PlantSensors s = plant.step(sp);
+      ASSERT_TRUE(all_finite(s));
+      for (int leg = 0; leg < kLegs; ++leg) {
+        const char* suffix[3] = {"_hip1", "_hip2", "_knee"};
+        for (int j = 0; j < 3; ++j) {
+          const JointDesc& jd = robot.joint(std::string(kLegNames[static_cast<std::size_t>(leg)]) + suffix[j]);
+          const LegSensors& l = s.legs[static_cast<std::size_t>(leg)];
+          // Set points are clamped into the range; momentum carries a slammed leg a little into the end stop.
+          worst = std::max({worst, jd.lower - l.q[j], l.q[j] - jd.upper});
+          EXPECT_GE(l.q[j], jd.lower - 0.08) << jd.name << " t " << s.t;
+          EXPECT_LE(l.q[j], jd.upper + 0.08) << jd.name << " t " << s.t;
+          EXPECT_LE(std::abs(l.tau[j]), jd.effort) << jd.name;
+          // At the velocity limit the motor gives no torque that would speed the joint up further.
+          if (std::abs(l.qd[j]) >= jd.velocity) {
+            EXPECT_LE(l.tau[j] * l.qd[j], 0) << jd.name;
+          }
+        }
+      }
+    }
+  }
+  RecordProperty("worst_overshoot_rad", std::to_string(worst));
+  std::printf("worst overshoot beyond a joint range: %.4f rad\n", worst);
+}
+
+TEST(Plant, SixtySecondsOfRandomSetPointsStayFinite) {
+  const RobotDesc robot = load_urdf(kRobot);
+  const PlantParams p = defaults();
+  Plant plant(kRobot, p, flat(), 60, 1.0);
+  std::mt19937_64 rng(7);
+  std::array<LegSetPoint, kLegs> sp = pose(p);
+  const char* suffix[3] = {"_hip1", "_hip2", "_knee"};
+  for (int k = 0; k < 60 * 60; ++k) {
+    if (k % 6 == 0)  // a new random set point within the joint ranges every 0.1 s
+      for (int leg = 0; leg < kLegs; ++leg)
+        for (int j = 0; j < 3; ++j) {
+          const JointDesc& jd = robot.joint(std::string(kLegNames[static_cast<std::size_t>(leg)]) + suffix[j]);
+          sp[static_cast<std::size_t>(leg)].q[j] = std::uniform_real_distribution<double>(jd.lower, jd.upper)(rng);
+        }
+    const PlantSensors s = plant.step(sp);
+    ASSERT_TRUE(all_finite(s)) << "t " << s.t;
+    ASSERT_GT(s.body.z, -0.01) << "t " << s.t;  // never through the floor
+  }
+}
+
+TEST(Plant, IsDeterministic) {
+  const PlantParams p = [] {
+    PlantParams q = defaults();
+    q.grf_noise = 2.0;
+    q.attitude_noise = 0.01;
+    return q;
+  }();
+  Plant a(kRobot, p, flat(), 60, 0.3), b(kRobot, p, flat(), 60, 0.3);
+  for (int k = 0; k < 120; ++k) {
+    std::array<LegSetPoint, kLegs> sp = pose(p);
+    for (auto& l : sp) l.q[1] += 0.2 * std::sin(0.1 * k);
+    const PlantSensors sa = a.step(sp), sb = b.step(sp);
+    ASSERT_EQ(sa.t, sb.t);
+    ASSERT_EQ(sa.body.x, sb.body.x);
+    ASSERT_EQ(sa.body.z, sb.body.z);
+    ASSERT_EQ(sa.body.pitch, sb.body.pitch);
+    for (std::size_t l = 0; l < kLegs; ++l) {
+      ASSERT_EQ(sa.legs[l].grf, sb.legs[l].grf);
+      ASSERT_EQ(sa.legs[l].q[2], sb.legs[l].q[2]);
+      ASSERT_EQ(sa.legs[l].tau[1], sb.legs[l].tau[1]);
+    }
+  }
+}
+
+TEST(Plant, LimpLegsHaveNoTorqueAndNonFiniteSetPointsAreRejected) {
+  const PlantParams p = defaults();
+  Plant plant(kRobot, p, flat(), 60, 0);
+  plant.set_leg_enabled(1, false);
+  EXPECT_FALSE(plant.leg_enabled(1));
+  std::array<LegSetPoint, kLegs> sp = pose(p);
+  sp[2].q[1] = std::nan("");
+  const PlantSensors s = plant.step(sp);
+  EXPECT_EQ(plant.rejected_set_points(), 1);
+  for (double tau : s.legs[1].tau) EXPECT_EQ(tau, 0);
+  EXPECT_FALSE(s.legs[1].enabled);
+  EXPECT_TRUE(all_finite(s));
+  EXPECT_THROW(plant.set_leg_enabled(4, true), std::out_of_range);
+}
+
+TEST(Plant, HalvingTheStepKeepsTheStandingFigures) {
+  // The default step is adequate: at half the step, standing height and the fore/hind GRF split agree within
+  // 5% (the scripted-trot distance is reported by plant_bench --mode accuracy).
+  PlantParams p = defaults();
+  auto stand = [&](int substeps) {
+    PlantParams q = p;
+    q.substeps = substeps;
+    Plant plant(kRobot, q, flat(), 60, 0);
+    PlantSensors s{};
+    for (int k = 0; k < 3 * 60; ++k) s = plant.step(pose(q));
+    return s;
+  };
+  const PlantSensors a = stand(p.substeps), b = stand(2 * p.substeps);
+  EXPECT_NEAR(b.body.z, a.body.z, 0.05 * a.body.z);
+  const double front_a = (a.legs[0].grf + a.legs[2].grf) / total_grf(a);
+  const double front_b = (b.legs[0].grf + b.legs[2].grf) / total_grf(b);
+  EXPECT_NEAR(front_b, front_a, 0.05 * front_a);
+}
+
+TEST(Plant, RefusesBadSetup) {
+  PlantParams p = defaults();
+  EXPECT_THROW(Plant("/nonexistent.urdf", p, flat(), 60, 0), UrdfError);
+  EXPECT_THROW(Plant(kRobot, p, flat(), 0, 0), std::invalid_argument);
+  p.knee_kd = 50;  // kd * h far beyond the stability limit of the integrator
+  EXPECT_THROW(Plant(kRobot, p, flat(), 60, 0), std::invalid_argument);
+  p = defaults();
+  p.mu_dynamic = 2.0;  // above mu_static
+  EXPECT_THROW(Plant(kRobot, p, flat(), 60, 0), ParamError);
+  EXPECT_THROW(plant_param_table().load(YAML::Load("plant: {contact: {modulus: -1}}")["plant"], "s.yaml"), ParamError);
+}
+
+TEST(Contact, SphereAgainstGroundAndBox) {
+  SurfaceContact k{};
+  EXPECT_FALSE(ground_contact(SimTK::Vec3(0, 0, 0.03), 0.026, k));
+  ASSERT_TRUE(ground_contact(SimTK::Vec3(0, 0, 0.02), 0.026, k));
+  EXPECT_NEAR(k.depth, 0.006, 1e-15);
+  const Box box{SimTK::Vec3(1, -1, 0), SimTK::Vec3(1.5, 1, 0.092)};
+  // On top.
+  ASSERT_TRUE(box_contact(SimTK::Vec3(1.2, 0, 0.092 + 0.02), 0.026, box, k));
+  EXPECT_NEAR(k.depth, 0.006, 1e-12);
+  EXPECT_EQ(k.n, SimTK::Vec3(0, 0, 1));
+  // Against the near face.
+  ASSERT_TRUE(box_contact(SimTK::Vec3(0.98, 0, 0.05), 0.026, box, k));
+  EXPECT_EQ(k.n, SimTK::Vec3(-1, 0, 0));
+  // On the edge: the normal points from the edge to the centre.
+  ASSERT_TRUE(box_contact(SimTK::Vec3(0.99, 0, 0.102), 0.026, box, k));
+  EXPECT_NEAR(k.n[0], -std::sqrt(0.5), 1e-9);
+  EXPECT_NEAR(k.n[2], std::sqrt(0.5), 1e-9);
+  // Deep inside: pushed out through the nearest face (the top).
+  ASSERT_TRUE(box_contact(SimTK::Vec3(1.25, 0, 0.08), 0.026, box, k));
+  EXPECT_EQ(k.n, SimTK::Vec3(0, 0, 1));
+  EXPECT_NEAR(k.depth, 0.026 + 0.012, 1e-12);
+  TerrainGeometry t;
+  t.has_box = true;
+  t.box = box;
+  EXPECT_NEAR(clearance(SimTK::Vec3(1.2, 0, 0.2), 0.026, t), 0.2 - 0.092 - 0.026, 1e-12);
+  EXPECT_NEAR(clearance(SimTK::Vec3(0.5, 0, 0.2), 0.026, t), 0.2 - 0.026, 1e-12);
+}
+
+TEST(Contact, SticksBelowTheFrictionLimitAndSlidesAbove) {
+  const ContactModel m{2e6, 0.2, 0.9, 0.8, 5000, 50};
+  SurfaceContact k{};
+  ASSERT_TRUE(ground_contact(SimTK::Vec3(0, 0, 0.023), 0.026, k));
+  TangentState cur, next;
+  // Touchdown with no slip: purely normal force, Hertz K d^1.5.
+  const SimTK::Vec3 f0 = contact_force(k, SimTK::Vec3(0), 0.026, m, cur, 1e-3, next);
+  const double fn = 4.0 / 3.0 * 2e6 * std::sqrt(0.026) * std::pow(0.003, 1.5);
+  EXPECT_NEAR(f0[2], fn, 1e-9);
+  EXPECT_NEAR(f0[0], 0, 1e-12);
+  // A small displacement from the anchor: an elastic restoring force, the anchor stays.
+  cur.active = true;
+  cur.s = SimTK::Vec3(0.001, 0, 0);
+  const SimTK::Vec3 f1 = contact_force(k, SimTK::Vec3(0), 0.026, m, cur, 1e-3, next);
+  EXPECT_NEAR(f1[0], -5.0, 1e-9);
+  EXPECT_EQ(next.s, cur.s);
+  // A large one: Coulomb at mu_d N, the anchor slides to where the spring carries exactly that.
+  cur.s = SimTK::Vec3(0.1, 0, 0);
+  const SimTK::Vec3 f2 = contact_force(k, SimTK::Vec3(0), 0.026, m, cur, 1e-3, next);
+  EXPECT_NEAR(f2[0], -0.8 * fn, 1e-9);
+  EXPECT_NEAR(next.s[0], 0.8 * fn / 5000, 1e-12);
+}
