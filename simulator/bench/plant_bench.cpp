@@ -4,7 +4,8 @@
 //
 //   plant_bench                         # everything, 5 runs each, median reported
 //   plant_bench --mode stand --seconds 2 --runs 1    # a fixed short run (scripts/callgrind_plant.sh uses it)
-// Options: --mode stand|trot|all, --seconds S (simulated, per run), --runs N, --substeps N, --urdf PATH.
+// Options: --mode stand|trot|clean|accuracy|all, --seconds S (simulated, per run), --runs N, --substeps N,
+// --urdf PATH, --set key=value (a plant parameter, repeatable); --params lists every parameter.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -128,8 +129,10 @@ void report_rtf(const Options& o, bool trot) {
   std::printf("%-6s RTF median %.1fx over %d runs of %.1f s (min %.1fx, max %.1fx)", trot ? "trot" : "stand",
               median(rtf), o.runs, o.seconds, *std::min_element(rtf.begin(), rtf.end()),
               *std::max_element(rtf.begin(), rtf.end()));
-  std::printf("  | last run: z %.4f m, sum GRF %.1f N, front share %.3f, walked %.3f m (net x %.3f m)%s\n",
-              last.z_mean, last.grf_sum, last.front_share, last.distance, last.dx, last.finite ? "" : "  NON-FINITE");
+  std::printf("  | last run: z %.4f m, sum GRF %.1f N (last second), front share %.3f", last.z_mean, last.grf_sum,
+              last.front_share);
+  if (trot) std::printf(", walked %.3f m (net x %.3f m)", last.distance, last.dx);
+  std::printf("%s\n", last.finite ? "" : "  NON-FINITE");
 }
 
 // Standing, sensors read on every physics step (control rate = physics rate, same step): per-foot GRF std over
@@ -218,6 +221,10 @@ int main(int argc, char** argv) {
     else if (a == "--runs") o.runs = std::atoi(next().c_str());
     else if (a == "--substeps") o.substeps = std::atoi(next().c_str());
     else if (a == "--urdf") o.urdf = next();
+    else if (a == "--params") {
+      std::printf("%s%s", plant_param_table().describe().c_str(), terrain_param_table().describe().c_str());
+      return 0;
+    }
     else if (a == "--set") {
       const std::string kv = next();
       const auto eq = kv.find('=');
@@ -229,7 +236,7 @@ int main(int argc, char** argv) {
     }
     else {
       std::fprintf(stderr, "usage: plant_bench [--mode stand|trot|clean|accuracy|all] [--seconds S] [--runs N] "
-                           "[--substeps N] [--urdf PATH] [--set key=value]...\n");
+                           "[--substeps N] [--urdf PATH] [--set key=value]... | --params\n");
       return a == "--help" ? 0 : 2;
     }
   }

@@ -263,12 +263,14 @@ Plant::Plant(const std::string& urdf_path, const PlantParams& params, const Terr
   m.rate = control_rate_hz;
   m.hold_until = hold_until_s;
   m.h = 1.0 / (control_rate_hz * params.substeps);
-  // Stability of semi-explicit Euler on this model (docs/plant.md): servo damping x step below about 0.0105.
+  // Stability of semi-explicit Euler on this model (docs/plant.md): the servo damping acts on light modes
+  // (a thigh swinging between hip2 and knee, about 0.01 kg m^2 with the rotor); measured here, kd 5 was stable
+  // at h = 1.39 ms (kd*h = 0.0069) and went unstable at 1.67 ms (0.0083). Refuse what is known to blow up.
   const double kd_max = std::max({params.hip1_kd, params.hip2_kd, params.knee_kd});
-  if (kd_max * m.h > 0.0125)
+  if (kd_max * m.h > 0.008)
     throw std::invalid_argument("plant: servo kd " + format_number(kd_max) + " N m s/rad with a physics step of " +
                                 format_number(m.h) + " s gives kd*h = " + format_number(kd_max * m.h) +
-                                " > 0.0125: the integrator goes unstable; raise plant.substeps or lower kd");
+                                " > 0.008: the integrator goes unstable; raise plant.substeps or lower kd");
 
   const RobotDesc robot = load_urdf(urdf_path);
   BuildOptions opt;
