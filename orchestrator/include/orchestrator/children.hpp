@@ -1,0 +1,27 @@
+// Child processes the orchestrator starts and stops, by their ids.
+#pragma once
+
+#include <string>
+#include <sys/types.h>
+#include <vector>
+
+namespace neuroloco {
+
+struct Child {
+  std::string name;  // "leg_RF", ...
+  pid_t pid = -1;
+  std::string log;   // its stdout and stderr
+  bool exited = false;
+  int status = 0;    // waitpid status once exited
+};
+
+// Starts `argv` with stdout and stderr to `log`; throws std::runtime_error.
+Child spawn(const std::string& name, const std::vector<std::string>& argv, const std::string& log);
+// Reaps children that have exited; returns the first one that exited since the last call, or nullptr.
+Child* reap(std::vector<Child>& children);
+// SIGTERM to the live ones, then SIGKILL to any still alive after `grace_s`; reaps them all.
+void stop_all(std::vector<Child>& children, double grace_s);
+std::string describe_exit(const Child& c);  // "exited with 1", "killed by signal 9"
+std::string log_tail(const Child& c, int lines);
+
+}  // namespace neuroloco

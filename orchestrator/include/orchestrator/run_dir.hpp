@@ -1,0 +1,64 @@
+// A run directory (DESIGN.md): scenario.yaml, telemetry.csv and events.csv written as the run goes,
+// summary.json and figures/ at the end.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "run/inprocess.hpp"
+#include "run/scenario.hpp"
+#include "run/telemetry.hpp"
+
+namespace neuroloco {
+
+struct RunOutcome {
+  bool completed = false;
+  std::string failure;       // why not, for the user
+  RunTiming timing;          // start-up and the ticks' wall time
+  long late_commands = 0;    // realtime: leg commands that missed their tick
+  long overruns = 0;         // realtime: ticks that overran the next one
+};
+
+class RunDirectory {
+ public:
+  // Creates the directory (refusing one that already holds a run) and writes scenario.yaml.
+  RunDirectory(const std::string& dir, const Scenario& s, const std::string& mode);
+  void add_row(const TelemetryRecord& r);
+  void add_event(double t, const std::string& kind, const std::string& detail);
+  // Writes summary.json.
+  void finish(const RunOutcome& o);
+  // Draws the figures with tools/report.py (a failure there is reported, not fatal).
+  void draw_figures(const std::string& bin_dir) const;
+  std::string headline() const;
+  const std::string& dir() const { return dir_; }
+  long rows() const { return rows_; }
+
+ private:
+  std::string dir_, mode_;
+  Scenario scenario_;
+  CsvFile telemetry_;
+  EventLog events_;
+  std::string line_;
+  long rows_ = 0;
+  std::vector<double> loop_us_;
+  double x0_ = 0, x_end_ = 0;
+  double max_roll_ = 0, max_pitch_ = 0;
+  std::string summary_;
+  double wall_s_ = 0, rtf_ = 0;
+};
+
+// Progress on a terminal: simulated time and real-time factor, redrawn in place a few times a second.
+class Progress {
+ public:
+  Progress(bool enabled, double duration_s);
+  void show(double t_sim);
+  void done();
+
+ private:
+  bool enabled_;
+  double duration_;
+  double start_ = 0, last_ = -1;
+  bool shown_ = false;
+};
+
+}  // namespace neuroloco

@@ -1,0 +1,118 @@
+// orchestrator: the user's entry point. `orchestrator run SCENARIO.yaml` validates the scenario, runs it
+// (distributed over DDS, or in one process) and writes the run directory (DESIGN.md): scenario.yaml,
+// telemetry.csv, events.csv, summary.json and figures/.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <unistd.h>
+
+#include "common/process.hpp"
+#include "orchestrator/dds_run.hpp"
+#include "orchestrator/run_dir.hpp"
+#include "run/inprocess.hpp"
+#include "run/scenario.hpp"
+
+namespace fs = std::filesystem;
+using namespace neuroloco;
+
+namespace {
+
+std::string utc_stamp() {
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::gmtime(&now));
+  return buf;
+}
+
+// The folder of the running executable (the other processes are its siblings in build/bin).
+fs::path bin_dir() { return fs::read_symlink("/proc/self/exe").parent_path(); }
+
+struct RunOptions {
+  std::string scenario;
+  std::string mode = "dds";
+  std::string timing;
+  std::string out;
+  std::vector<std::string> sets;
+  int domain = -1;
+  bool report = true;
+  double discovery_timeout = 20.0;
+};
+
+int run_command(const RunOptions& o) {
+  std::vector<std::string> sets = o.sets;
+  if (!o.timing.empty()) sets.push_back("timing=" + o.timing);
+  Scenario s;
+  try {
+    s = Scenario::load(o.scenario, sets);
+  } catch (const std::exception& e) {
+    std::cerr << "orchestrator: bad scenario: " << e.what() << "\n";
+    return 2;
+  }
+  if (o.mode == "inprocess" && s.run.timing == "realtime") {
+    std::cerr << "orchestrator: --mode inprocess runs as fast as it can; realtime timing needs --mode dds\n";
+    return 2;
+  }
+  const std::string dir = o.out.empty() ? "runs/" + s.run.name + "-" + o.mode + "-" + utc_stamp() : o.out;
+  try {
+    RunDirectory rd(dir, s, o.mode);
+    const bool tty = isatty(STDERR_FILENO);
+    Progress progress(tty, s.run.duration);
+    RunOutcome outcome;
+    if (o.mode == "inprocess") {
+      RunSinks sinks;
+      sinks.row = [&](const TelemetryRecord& r) { rd.add_row(r); };
+      sinks.event = [&](double t, const std::string& k, const std::string& d) { rd.add_event(t, k, d); };
+      sinks.progress = [&](double t) { progress.show(t); };
+      const RunTiming t = run_inprocess(s, sinks);
+      outcome.timing = t;
+      outcome.completed = true;
+    } else {
+      DdsRunOptions d;
+      d.bin_dir = bin_dir().string();
+      d.domain = o.domain >= 0 ? o.domain : static_cast<int>(getpid() % 200) + 1;
+      d.discovery_timeout_s = o.discovery_timeout;
+      outcome = run_dds(s, d, rd, progress);
+    }
+    progress.done();
+    rd.finish(outcome);
+    std::cout << "orchestrator: run directory " << dir << "\n";
+    if (o.report) rd.draw_figures(bin_dir().string());
+    if (!outcome.completed) {
+      std::cerr << "orchestrator: the run did not complete: " << outcome.failure << "\n";
+      return 1;
+    }
+    std::cout << rd.headline() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "orchestrator: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Runs the quadruped's neural control experiments and records them (see README.md)."};
+  app.require_subcommand(1);
+  RunOptions o;
+  auto* run = app.add_subcommand("run", "run a scenario and write its run directory");
+  run->add_option("scenario", o.scenario, "scenario file (scenarios/flat.yaml, ...)")->required();
+  run->add_option("--mode", o.mode, "dds: six processes over Fast DDS; inprocess: one process, same libraries")
+      ->check(CLI::IsMember({"dds", "inprocess"}));
+  run->add_option("--timing", o.timing, "override the scenario's timing")->check(CLI::IsMember({"lockstep", "realtime"}));
+  run->add_option("--out", o.out, "run directory (default: runs/<name>-<mode>-<UTC time>)");
+  run->add_option("--set", o.sets, "override a scenario key, e.g. --set controller.MI=0.08 (repeatable)");
+  run->add_option("--domain", o.domain, "DDS domain id (default: one derived from this process's id)")
+      ->check(CLI::Range(0, 232));
+  run->add_option("--discovery-timeout", o.discovery_timeout, "seconds to wait for every process to be discovered")
+      ->check(CLI::Range(1.0, 600.0));
+  run->add_flag("!--no-figures", o.report, "do not draw the figures");
+  CLI11_PARSE(app, argc, argv);
+  install_stop_handlers();
+  if (run->parsed()) return run_command(o);
+  return 0;
+}

@@ -1,0 +1,96 @@
+#include "run/telemetry.hpp"
+
+#include <stdexcept>
+
+namespace neuroloco {
+
+TelemetryRecord make_record(long tick, const sim::PlantSensors& s, const std::array<bool, kLegCount>& alive,
+                            const std::array<LegReport, kLegCount>& reports, double loop_us) {
+  TelemetryRecord r;
+  r.tick = tick;
+  r.t = s.t;
+  r.running = !s.held;
+  r.x = s.body.x;
+  r.y = s.body.y;
+  r.z = s.body.z;
+  r.roll = s.body.roll;
+  r.pitch = s.body.pitch;
+  r.yaw = s.body.yaw;
+  r.vx = s.body.vx;
+  for (std::size_t i = 0; i < kLegCount; ++i) {
+    LegRecord& l = r.legs[i];
+    const sim::LegSensors& ls = s.legs[i];
+    l.alive = alive[i];
+    l.contact = ls.contact;
+    l.grf = ls.grf;
+    l.fz = ls.foot_clearance;
+    l.report = reports[i];
+    for (std::size_t j = 0; j < 3; ++j) l.q[j] = ls.q[j];
+  }
+  r.loop_us = loop_us;
+  return r;
+}
+
+std::string telemetry_header() {
+  std::string h = "tick,t,phase,x,y,z,roll,pitch,yaw,vx";
+  for (const char* L : kLegNames)
+    for (const char* c : {"alive", "contact", "grf", "fz", "gamma", "cpg1", "cpg2", "fe", "q1", "q2", "q3", "cmd1",
+                          "cmd2", "cmd3", "rfx2", "rfx3"})
+      h += std::string(",") + L + "_" + c;
+  return h + ",loop_us";
+}
+
+namespace {
+void num(std::string& out, double v) {
+  char buf[32];
+  const int n = std::snprintf(buf, sizeof buf, ",%.10g", v);
+  out.append(buf, static_cast<std::size_t>(n));
+}
+}  // namespace
+
+void append_csv_row(std::string& out, const TelemetryRecord& r) {
+  out += std::to_string(r.tick);
+  num(out, r.t);
+  out += r.running ? ",running" : ",held";
+  for (double v : {r.x, r.y, r.z, r.roll, r.pitch, r.yaw, r.vx}) num(out, v);
+  for (const LegRecord& l : r.legs) {
+    out += l.alive ? ",1" : ",0";
+    out += l.contact ? ",1" : ",0";
+    for (double v : {l.grf, l.fz, l.report.gamma, l.report.cpg1, l.report.cpg2, l.report.fe, l.q[0], l.q[1], l.q[2],
+                     l.report.cmd[0], l.report.cmd[1], l.report.cmd[2], l.report.rfx2, l.report.rfx3})
+      num(out, v);
+  }
+  num(out, r.loop_us);
+  out += '\n';
+}
+
+CsvFile::CsvFile(const std::string& path, const std::string& header) : path_(path), f_(std::fopen(path.c_str(), "w")) {
+  if (!f_) throw std::runtime_error("cannot write " + path);
+  write_line(header);
+}
+
+CsvFile::~CsvFile() {
+  if (f_) std::fclose(f_);
+}
+
+void CsvFile::write_line(const std::string& line) {
+  std::fwrite(line.data(), 1, line.size(), f_);
+  std::fputc('\n', f_);
+  std::fflush(f_);
+}
+
+void CsvFile::write_raw(const std::string& text) {
+  std::fwrite(text.data(), 1, text.size(), f_);
+  std::fflush(f_);
+}
+
+void EventLog::add(double t, const std::string& kind, const std::string& detail) {
+  std::string d = detail;
+  for (char& c : d)
+    if (c == ',' || c == '\n') c = ';';
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6f", t);
+  file_.write_line(std::string(buf) + "," + kind + "," + d);
+}
+
+}  // namespace neuroloco

@@ -1,0 +1,74 @@
+#include "run/telemetry_msg.hpp"
+
+namespace neuroloco {
+
+msg::TelemetryRow to_msg(const TelemetryRecord& r, std::uint64_t run) {
+  msg::TelemetryRow m;
+  m.run(run);
+  m.tick(static_cast<std::uint32_t>(r.tick));
+  m.t(r.t);
+  m.phase(r.running ? msg::PHASE_RUNNING : msg::PHASE_HELD);
+  m.x(r.x);
+  m.y(r.y);
+  m.z(r.z);
+  m.roll(r.roll);
+  m.pitch(r.pitch);
+  m.yaw(r.yaw);
+  m.vx(r.vx);
+  for (std::size_t i = 0; i < kLegCount; ++i) {
+    const LegRecord& l = r.legs[i];
+    msg::LegTelemetry& t = m.legs()[i];
+    t.alive(l.alive);
+    t.contact(l.contact);
+    t.grf(l.grf);
+    t.fz(l.fz);
+    t.gamma(l.report.gamma);
+    t.cpg1(l.report.cpg1);
+    t.cpg2(l.report.cpg2);
+    t.fe(l.report.fe);
+    for (std::size_t j = 0; j < 3; ++j) {
+      t.q()[j] = l.q[j];
+      t.cmd()[j] = l.report.cmd[j];
+    }
+    t.rfx2(l.report.rfx2);
+    t.rfx3(l.report.rfx3);
+  }
+  m.loop_us(r.loop_us);
+  return m;
+}
+
+TelemetryRecord from_msg(const msg::TelemetryRow& m) {
+  TelemetryRecord r;
+  r.tick = m.tick();
+  r.t = m.t();
+  r.running = m.phase() == msg::PHASE_RUNNING;
+  r.x = m.x();
+  r.y = m.y();
+  r.z = m.z();
+  r.roll = m.roll();
+  r.pitch = m.pitch();
+  r.yaw = m.yaw();
+  r.vx = m.vx();
+  for (std::size_t i = 0; i < kLegCount; ++i) {
+    LegRecord& l = r.legs[i];
+    const msg::LegTelemetry& t = m.legs()[i];
+    l.alive = t.alive();
+    l.contact = t.contact();
+    l.grf = t.grf();
+    l.fz = t.fz();
+    l.report.gamma = t.gamma();
+    l.report.cpg1 = t.cpg1();
+    l.report.cpg2 = t.cpg2();
+    l.report.fe = t.fe();
+    for (std::size_t j = 0; j < 3; ++j) {
+      l.q[j] = t.q()[j];
+      l.report.cmd[j] = t.cmd()[j];
+    }
+    l.report.rfx2 = t.rfx2();
+    l.report.rfx3 = t.rfx3();
+  }
+  r.loop_us = m.loop_us();
+  return r;
+}
+
+}  // namespace neuroloco

@@ -1,0 +1,96 @@
+#include "orchestrator/children.hpp"
+
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <fcntl.h>
+#include <fstream>
+#include <stdexcept>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+namespace neuroloco {
+
+Child spawn(const std::string& name, const std::vector<std::string>& argv, const std::string& log) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + log + ": " + std::strerror(errno));
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fd);
+    throw std::runtime_error("cannot start " + name + ": " + std::strerror(errno));
+  }
+  if (pid == 0) {
+    ::dup2(fd, STDOUT_FILENO);
+    ::dup2(fd, STDERR_FILENO);
+    // Background jobs of non-interactive shells start with SIGINT ignored; children must see it.
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    ::execv(args[0], args.data());
+    std::fprintf(stderr, "cannot execute %s: %s\n", args[0], std::strerror(errno));
+    ::_exit(127);
+  }
+  ::close(fd);
+  Child c;
+  c.name = name;
+  c.pid = pid;
+  c.log = log;
+  return c;
+}
+
+Child* reap(std::vector<Child>& children) {
+  Child* first = nullptr;
+  for (auto& c : children) {
+    if (c.exited) continue;
+    int st = 0;
+    if (::waitpid(c.pid, &st, WNOHANG) == c.pid) {
+      c.exited = true;
+      c.status = st;
+      if (!first) first = &c;
+    }
+  }
+  return first;
+}
+
+void stop_all(std::vector<Child>& children, double grace_s) {
+  for (auto& c : children)
+    if (!c.exited) ::kill(c.pid, SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    reap(children);
+    bool all = true;
+    for (const auto& c : children) all = all && c.exited;
+    if (all) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  for (auto& c : children)
+    if (!c.exited) ::kill(c.pid, SIGKILL);
+  for (auto& c : children)
+    if (!c.exited) {
+      ::waitpid(c.pid, &c.status, 0);
+      c.exited = true;
+    }
+}
+
+std::string describe_exit(const Child& c) {
+  if (!c.exited) return "still running";
+  if (WIFEXITED(c.status)) return "exited with status " + std::to_string(WEXITSTATUS(c.status));
+  if (WIFSIGNALED(c.status)) return "was killed by signal " + std::to_string(WTERMSIG(c.status));
+  return "ended";
+}
+
+std::string log_tail(const Child& c, int lines) {
+  std::ifstream f(c.log);
+  std::vector<std::string> all;
+  for (std::string l; std::getline(f, l);) all.push_back(l);
+  std::string out;
+  for (std::size_t i = all.size() > static_cast<std::size_t>(lines) ? all.size() - static_cast<std::size_t>(lines) : 0;
+       i < all.size(); ++i)
+    out += "    " + all[i] + "\n";
+  return out;
+}
+
+}  // namespace neuroloco

@@ -1,0 +1,184 @@
+#include "orchestrator/dds_run.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+#include <yaml-cpp/yaml.h>
+
+#include "common/dds.hpp"
+#include "common/legs.hpp"
+#include "common/process.hpp"
+#include "orchestrator/children.hpp"
+#include "run/telemetry_msg.hpp"
+
+namespace neuroloco {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::uint64_t fresh_run_id() {
+  std::random_device rd;
+  std::uint64_t id = (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^ static_cast<std::uint64_t>(getpid());
+  return id == 0 ? 1 : id;
+}
+
+struct Recorder {
+  dds::Node node;
+  dds::fdds::DataWriter* control;
+  dds::fdds::DataReader* status;
+  dds::fdds::DataReader* telemetry;
+  dds::fdds::DataReader* events;
+  dds::fdds::WaitSet ws;
+
+  explicit Recorder(int domain)
+      : node("orchestrator", domain),
+        control(node.writer(node.topic<msg::RunControlPubSubType>(dds::kControlTopic), dds::Role::kControl)),
+        status(node.reader(node.topic<msg::ProcessStatusPubSubType>(dds::kStatusTopic), dds::Role::kControl)),
+        telemetry(node.reader(node.topic<msg::TelemetryRowPubSubType>(dds::kTelemetryTopic), dds::Role::kRecord)),
+        events(node.reader(node.topic<msg::RunEventPubSubType>(dds::kEventTopic), dds::Role::kRecord)) {
+    dds::attach_data_available(ws, status);
+    dds::attach_data_available(ws, telemetry);
+    dds::attach_data_available(ws, events);
+  }
+
+  void send(std::uint64_t run, std::uint8_t command, const std::string& scenario) {
+    msg::RunControl c;
+    c.run(run);
+    c.command(command);
+    c.scenario(scenario);
+    control->write(&c);
+  }
+};
+
+std::string failed_child(const Child& c) {
+  return c.name + " " + describe_exit(c) + "; the end of its log (" + c.log + "):\n" + log_tail(c, 8);
+}
+
+}  // namespace
+
+RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, Progress& progress) {
+  RunOutcome out;
+  const auto t0 = Clock::now();
+  Recorder rec(o.domain);
+
+  const fs::path logs = fs::path(rd.dir()) / "logs";
+  fs::create_directories(logs);
+  const std::string domain = std::to_string(o.domain);
+  std::vector<Child> children;
+  auto start = [&](const std::string& name, const std::string& exe, std::vector<std::string> extra) {
+    std::vector<std::string> argv{(fs::path(o.bin_dir) / exe).string(), "--domain", domain};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    children.push_back(spawn(name, argv, (logs / (name + ".log")).string()));
+  };
+  auto fail = [&](const std::string& why) {
+    out.failure = why;
+    stop_all(children, 2.0);
+    return out;
+  };
+  try {
+    start("simulator", "simulator", {});
+    start("body_reflex", "body_reflex", {});
+    for (int i = 0; i < kLegCount; ++i) start(std::string("leg_") + leg_name(i), "leg_controller", {"--leg", leg_name(i)});
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+
+  // Discovery: every process reports READY once it has matched the peers it talks to.
+  std::map<std::string, bool> ready;
+  for (const auto& c : children) ready[c.name] = false;
+  while (true) {
+    msg::ProcessStatus st;
+    while (dds::take_one(rec.status, st))
+      if (ready.count(st.name()) && st.state() >= msg::STATUS_READY) ready[st.name()] = true;
+    std::string missing;
+    for (const auto& [name, ok] : ready)
+      if (!ok) missing += (missing.empty() ? "" : ", ") + name;
+    if (missing.empty() && dds::matched_writers(rec.telemetry) > 0) break;
+    if (Child* c = reap(children)) return fail(failed_child(*c));
+    if (stop_requested()) return fail("interrupted while waiting for the processes");
+    if (seconds_since(t0) > o.discovery_timeout_s)
+      return fail("these processes were not discovered and ready within " + std::to_string(o.discovery_timeout_s) +
+                  " s: " + (missing.empty() ? "the simulator's telemetry writer" : missing) + " (logs in " +
+                  logs.string() + ")");
+    dds::wait_for_data(rec.ws, 20ms);
+  }
+
+  const std::uint64_t run = fresh_run_id();
+  rec.send(run, msg::CONTROL_START, s.to_yaml());
+  out.timing.startup_s = seconds_since(t0);
+  const auto t_run = Clock::now();
+  const long ticks = s.ticks();
+  bool finished = false;
+  Clock::time_point finished_at;
+  while (true) {
+    msg::TelemetryRow row;
+    while (dds::take_one(rec.telemetry, row)) {
+      if (row.run() != run) continue;
+      rd.add_row(from_msg(row));
+      progress.show(row.t());
+    }
+    msg::RunEvent ev;
+    while (dds::take_one(rec.events, ev))
+      if (ev.run() == run) rd.add_event(ev.t(), ev.kind(), ev.detail());
+    msg::ProcessStatus st;
+    while (dds::take_one(rec.status, st)) {
+      if (st.run() != run && st.run() != 0) continue;
+      if (st.state() == msg::STATUS_FAILED) return fail(st.name() + " failed: " + st.detail());
+      if (st.name() == "simulator" && st.state() == msg::STATUS_FINISHED && st.run() == run) {
+        finished = true;
+        finished_at = Clock::now();
+        const YAML::Node d = YAML::Load(st.detail());
+        out.timing.wall_s = d["wall_s"].as<double>();
+        out.late_commands = d["late_commands"].as<long>();
+        out.overruns = d["overruns"].as<long>();
+      }
+    }
+    if (finished && rd.rows() >= ticks) break;
+    if (finished && seconds_since(finished_at) > 5.0)
+      return fail("the simulator finished but only " + std::to_string(rd.rows()) + " of " + std::to_string(ticks) +
+                  " telemetry rows arrived");
+    if (Child* c = reap(children)) return fail(failed_child(*c));
+    if (stop_requested()) return fail("interrupted");
+    dds::wait_for_data(rec.ws, 20ms);
+  }
+  out.timing.ticks = rd.rows();
+  if (out.timing.wall_s <= 0) out.timing.wall_s = seconds_since(t_run);
+
+  // The end: every process leaves on STOP; any that does not is terminated.
+  rec.send(run, msg::CONTROL_STOP, "");
+  const auto t_stop = Clock::now();
+  while (seconds_since(t_stop) < 3.0) {
+    reap(children);
+    bool all = true;
+    for (const auto& c : children) all = all && c.exited;
+    if (all) break;
+    std::this_thread::sleep_for(10ms);
+  }
+  std::string unclean;
+  for (const auto& c : children)
+    if (!c.exited) unclean += (unclean.empty() ? "" : ", ") + c.name;
+  stop_all(children, 2.0);
+  for (const auto& c : children)
+    if (!(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0) && unclean.find(c.name) == std::string::npos) {
+      out.failure = failed_child(c);
+      return out;
+    }
+  if (!unclean.empty()) {
+    out.failure = "these processes did not leave on STOP within 3 s and were terminated: " + unclean;
+    return out;
+  }
+  out.completed = true;
+  return out;
+}
+
+}  // namespace neuroloco

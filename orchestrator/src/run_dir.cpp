@@ -1,0 +1,149 @@
+#include "orchestrator/run_dir.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "analysis/gait_analysis.hpp"
+#include "analysis/json.hpp"
+#include "analysis/summary_json.hpp"
+#include "analysis/telemetry.hpp"
+
+namespace neuroloco {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double wall_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double idx = p / 100.0 * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(idx));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (v[hi] - v[lo]) * (idx - static_cast<double>(lo));
+}
+
+std::string prepare(const std::string& dir) {
+  if (fs::exists(fs::path(dir) / "telemetry.csv"))
+    throw std::runtime_error(dir + " already holds a run; choose another --out");
+  fs::create_directories(fs::path(dir) / "figures");
+  return dir;
+}
+
+}  // namespace
+
+RunDirectory::RunDirectory(const std::string& dir, const Scenario& s, const std::string& mode)
+    : dir_(prepare(dir)),
+      mode_(mode),
+      scenario_(s),
+      telemetry_((fs::path(dir) / "telemetry.csv").string(), telemetry_header()),
+      events_((fs::path(dir) / "events.csv").string()) {
+  std::ofstream(fs::path(dir) / "scenario.yaml") << s.to_yaml();
+  loop_us_.reserve(static_cast<std::size_t>(s.ticks()));
+  line_.reserve(4096);
+}
+
+void RunDirectory::add_row(const TelemetryRecord& r) {
+  line_.clear();
+  append_csv_row(line_, r);
+  telemetry_.write_raw(line_);
+  if (rows_ == 0) x0_ = r.x;
+  x_end_ = r.x;
+  ++rows_;
+  if (mode_ == "dds") loop_us_.push_back(r.loop_us);
+}
+
+void RunDirectory::add_event(double t, const std::string& kind, const std::string& detail) { events_.add(t, kind, detail); }
+
+void RunDirectory::finish(const RunOutcome& o) {
+  using analysis::Json;
+  wall_s_ = o.timing.wall_s;
+  const double sim_s = static_cast<double>(rows_) * scenario_.control_period();
+  rtf_ = wall_s_ > 0 ? sim_s / wall_s_ : 0;
+  Json timing = Json::object();
+  timing.set("mode", mode_);
+  timing.set("timing", scenario_.run.timing);
+  timing.set("completed", o.completed);
+  if (!o.completed) timing.set("failure", o.failure);
+  timing.set("ticks", rows_);
+  timing.set("simulated_s", sim_s);
+  timing.set("startup_s", o.timing.startup_s);
+  timing.set("wall_s", wall_s_);
+  timing.set("rtf", rtf_);
+  timing.set("loop_us_p50", percentile(loop_us_, 50));
+  timing.set("loop_us_p90", percentile(loop_us_, 90));
+  timing.set("loop_us_p99", percentile(loop_us_, 99));
+  timing.set("loop_us_max", loop_us_.empty() ? std::nan("") : *std::max_element(loop_us_.begin(), loop_us_.end()));
+  timing.set("late_commands", o.late_commands);
+  timing.set("overruns", o.overruns);
+  Json root = Json::object();
+  Json run = Json::object();
+  run.set("name", scenario_.run.name);
+  run.set("seed", scenario_.run.seed);
+  run.set("robot", scenario_.run.robot);
+  root.set("run", run);
+  root.set("timing", timing);
+  std::string text = root.dump(2);
+  try {
+    if (rows_ > 0) {
+      const analysis::GaitSummary g = analysis::analyze(analysis::read_telemetry_csv(telemetry_.path()));
+      text = analysis::merge_summary_json(text, g);
+      summary_ = analysis::human_summary(g);
+      std::ofstream phases(fs::path(dir_) / "gait_phases.csv");
+      analysis::write_phase_series_csv(phases, g);
+      std::ofstream stance(fs::path(dir_) / "stance.csv");
+      analysis::write_stance_csv(stance, g);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "orchestrator: analysis of " << dir_ << " failed: " << e.what() << "\n";
+  }
+  std::ofstream(fs::path(dir_) / "summary.json") << text << "\n";
+}
+
+void RunDirectory::draw_figures(const std::string& bin_dir) const {
+  (void)bin_dir;
+  const fs::path script = fs::path(NEUROLOCO_SOURCE_DIR) / "tools" / "report.py";
+  if (!fs::exists(script)) return;
+  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + dir_ + "' > '" + dir_ + "/figures/report.log' 2>&1";
+  if (std::system(cmd.c_str()) != 0)
+    std::cerr << "orchestrator: drawing the figures failed; see " << dir_ << "/figures/report.log\n";
+}
+
+std::string RunDirectory::headline() const {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s (%s, %s): %ld ticks, %.1f s simulated in %.2f s (%.1fx real time)",
+                scenario_.run.name.c_str(), mode_.c_str(), scenario_.run.timing.c_str(), rows_,
+                static_cast<double>(rows_) * scenario_.control_period(), wall_s_, rtf_);
+  return std::string(buf) + (summary_.empty() ? "" : "\n" + summary_);
+}
+
+Progress::Progress(bool enabled, double duration_s) : enabled_(enabled), duration_(duration_s), start_(wall_now()) {}
+
+void Progress::show(double t_sim) {
+  if (!enabled_) return;
+  const double now = wall_now();
+  if (now - last_ < 0.25) return;
+  last_ = now;
+  const double el = now - start_;
+  std::fprintf(stderr, "\r  t = %6.2f / %.1f s simulated   %6.1fx real time ", t_sim, duration_, el > 0 ? t_sim / el : 0.0);
+  std::fflush(stderr);
+  shown_ = true;
+}
+
+void Progress::done() {
+  if (shown_) std::fprintf(stderr, "\n");
+  shown_ = false;
+}
+
+}  // namespace neuroloco

@@ -1,0 +1,22 @@
+# The paper's second experiment (Fig. 6): obstacle negotiation. A box a third of the calf high (92 mm) lies
+# across the path, far enough ahead that the gait is established before the robot reaches it. Run it with
+# and without the reflexes (--set reflex.enabled=false) to compare.
+name: obstacle
+duration: 40.0
+control_rate: 60.0
+hold_until: 4.0
+robot: robots/laikago_like.urdf
+seed: 1
+timing: lockstep
+lost_leg_policy: hold
+terrain:
+  obstacle:
+    enabled: true
+    height: 0.092
+    distance: 1.5
+    depth: 0.6
+    width: 2.0
+controller:
+  MI: 0.075
+reflex:
+  enabled: true

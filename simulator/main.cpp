@@ -1,0 +1,284 @@
+// simulator: the plant as a DDS process. Each control tick it publishes every leg's sensors on
+// leg/<L>/sensor and the body state on body/state, collects the legs' commands from leg/<L>/command, and
+// integrates one control period. lockstep: it waits for the command of tick n from every live leg;
+// realtime: it is paced by the wall clock and uses the newest command it has, counting late ones.
+// Legs whose liveliness lapses are lost (the scenario's lost_leg_policy applies) and rejoin when they
+// return. Each tick's telemetry row goes to the recorder on run/telemetry.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "common/dds.hpp"
+#include "common/legs.hpp"
+#include "common/process.hpp"
+#include "run/scenario.hpp"
+#include "run/telemetry.hpp"
+#include "run/telemetry_msg.hpp"
+#include "simulator/plant.hpp"
+
+namespace neuroloco {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+// Processes whose RUNNING status the simulator waits for before tick 0.
+const std::vector<std::string> kPeers{"leg_RF", "leg_RH", "leg_LF", "leg_LH", "body_reflex"};
+
+class SimulatorProcess {
+ public:
+  explicit SimulatorProcess(int domain)
+      : node_("simulator", domain),
+        control_(node_.reader(node_.topic<msg::RunControlPubSubType>(dds::kControlTopic), dds::Role::kControl)),
+        status_in_(node_.reader(node_.topic<msg::ProcessStatusPubSubType>(dds::kStatusTopic), dds::Role::kControl)),
+        body_(node_.writer(node_.topic<msg::BodyStatePubSubType>(dds::kBodyStateTopic), dds::Role::kTick)),
+        telemetry_(node_.writer(node_.topic<msg::TelemetryRowPubSubType>(dds::kTelemetryTopic), dds::Role::kRecord)),
+        event_(node_.writer(node_.topic<msg::RunEventPubSubType>(dds::kEventTopic), dds::Role::kRecord)),
+        status_(node_, "simulator") {
+    for (int i = 0; i < kLegCount; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      sensor_[k] = node_.writer(node_.topic<msg::LegSensorPubSubType>(dds::leg_sensor_topic(i)), dds::Role::kTick);
+      command_[k] = node_.reader(node_.topic<msg::LegCommandPubSubType>(dds::leg_command_topic(i)), dds::Role::kTickLive);
+      dds::attach_data_available(commands_ws_, command_[k]);
+    }
+    dds::attach_data_available(control_ws_, control_);
+  }
+
+  int run() {
+    status_.publish(msg::STATUS_STARTING, 0);
+    bool ready = false;
+    while (!stop_requested()) {
+      if (!ready && peers_matched()) {
+        ready = true;
+        status_.publish(msg::STATUS_READY, 0);
+      }
+      dds::wait_for_data(control_ws_, 50ms);
+      msg::RunControl c;
+      while (dds::take_one(control_, c)) {
+        if (c.command() == msg::CONTROL_START && c.run() != run_) {
+          run_ = c.run();
+          const int rc = run_scenario(c.scenario());
+          if (rc != 0) return rc;
+        } else if (c.command() == msg::CONTROL_STOP && c.run() == run_ && run_ != 0) {
+          status_.publish(msg::STATUS_STOPPED, run_);
+          return 0;
+        }
+      }
+    }
+    status_.publish(msg::STATUS_STOPPED, run_);
+    return 0;
+  }
+
+ private:
+  bool peers_matched() const {
+    for (std::size_t i = 0; i < kLegCount; ++i)
+      if (dds::matched_readers(sensor_[i]) == 0 || dds::matched_writers(command_[i]) == 0) return false;
+    return dds::matched_readers(body_) > 0 && dds::matched_readers(telemetry_) > 0;
+  }
+
+  void event(double t, const std::string& kind, const std::string& detail) {
+    msg::RunEvent e;
+    e.run(run_);
+    e.t(t);
+    e.kind(kind);
+    e.detail(detail);
+    event_->write(&e);
+  }
+
+  // Waits until every peer reports RUNNING for this run (they have configured from the scenario).
+  bool wait_for_peers(std::chrono::seconds timeout, std::string& missing) {
+    std::map<std::string, bool> running;
+    const auto deadline = Clock::now() + timeout;
+    while (Clock::now() < deadline && !stop_requested()) {
+      msg::ProcessStatus s;
+      while (dds::take_one(status_in_, s))
+        if (s.run() == run_ && s.state() == msg::STATUS_RUNNING) running[s.name()] = true;
+      missing.clear();
+      for (const auto& p : kPeers)
+        if (!running[p]) missing += (missing.empty() ? "" : ", ") + p;
+      if (missing.empty()) return true;
+      std::this_thread::sleep_for(5ms);
+    }
+    return false;
+  }
+
+  int run_scenario(const std::string& yaml) {
+    std::unique_ptr<sim::Plant> plant;
+    Scenario s;
+    try {
+      s = Scenario::from_yaml(yaml, "run/control");
+      plant = std::make_unique<sim::Plant>(s.run.robot, s.plant, s.terrain, s.run.control_rate, s.run.hold_until);
+    } catch (const std::exception& e) {
+      std::cerr << "simulator: " << e.what() << "\n";
+      status_.publish(msg::STATUS_FAILED, run_, e.what());
+      return 1;
+    }
+    status_.publish(msg::STATUS_RUNNING, run_);
+    std::string missing;
+    if (!wait_for_peers(10s, missing)) {
+      status_.publish(msg::STATUS_FAILED, run_, "these processes did not start the run: " + missing);
+      return 1;
+    }
+    const bool lockstep = s.run.timing == "lockstep";
+    const bool limp = s.run.lost_leg_policy == "limp";
+    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s.control_period()));
+
+    std::array<bool, kLegCount> alive{};
+    for (std::size_t i = 0; i < kLegCount; ++i) alive[i] = dds::alive_writers(command_[i]) > 0;
+    std::array<sim::LegSetPoint, kLegCount> set{};
+    std::array<LegReport, kLegCount> reports{};
+    sim::PlantSensors sensors = plant->sensors();
+    for (std::size_t i = 0; i < kLegCount; ++i)
+      for (std::size_t j = 0; j < 3; ++j) set[i].q[j] = sensors.legs[i].q[j];  // hold the initial pose
+    long late = 0, missed = 0;
+    bool dropped = false;
+    const long ticks = s.ticks();
+    const auto t_start = Clock::now();
+    auto next_tick = t_start;
+
+    for (long n = 0; n < ticks && !stop_requested(); ++n) {
+      const auto tick = static_cast<std::uint32_t>(n);
+      if (!sensors.held && !dropped) {
+        dropped = true;
+        event(sensors.t, "drop", "the trunk is released");
+      }
+      publish_sensors(sensors, tick);
+      const auto t_pub = Clock::now();
+
+      // Collect the commands of tick n.
+      std::array<bool, kLegCount> got{};
+      auto t_all = t_pub;
+      const auto deadline = lockstep ? Clock::time_point::max() : next_tick + period;
+      while (true) {
+        take_commands(tick, got, set, reports);
+        update_liveliness(sensors.t, alive, *plant, limp);
+        bool all = true;
+        for (std::size_t i = 0; i < kLegCount; ++i) all = all && (got[i] || !alive[i]);
+        if (all) {
+          t_all = Clock::now();
+          break;
+        }
+        if (Clock::now() >= deadline || stop_requested()) {
+          t_all = Clock::now();
+          break;
+        }
+        auto wait = std::chrono::milliseconds(20);
+        if (!lockstep)
+          wait = std::min(wait, std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()) + 1ms);
+        dds::wait_for_data(commands_ws_, wait);
+      }
+      for (std::size_t i = 0; i < kLegCount; ++i)
+        if (alive[i] && !got[i]) ++late;  // realtime: the newest command it has is used instead
+
+      const double loop_us = std::chrono::duration<double, std::micro>(t_all - t_pub).count();
+      const TelemetryRecord rec = make_record(n, sensors, alive, reports, loop_us);
+      msg::TelemetryRow row = to_msg(rec, run_);
+      telemetry_->write(&row);
+      sensors = plant->step(set);
+      if (!lockstep) {
+        next_tick += period;
+        if (Clock::now() > next_tick + period) ++missed;  // this tick overran the next one
+        std::this_thread::sleep_until(next_tick);
+      }
+    }
+    const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
+    std::ostringstream detail;
+    detail << "wall_s: " << wall << "\nlate_commands: " << late << "\noverruns: " << missed << "\n";
+    status_.publish(msg::STATUS_FINISHED, run_, detail.str());
+    return 0;
+  }
+
+  void publish_sensors(const sim::PlantSensors& s, std::uint32_t tick) {
+    msg::BodyState b;
+    b.run(run_);
+    b.tick(tick);
+    b.t(s.t);
+    b.phase(s.held ? msg::PHASE_HELD : msg::PHASE_RUNNING);
+    b.x(s.body.x);
+    b.y(s.body.y);
+    b.z(s.body.z);
+    b.roll(s.body.roll);
+    b.pitch(s.body.pitch);
+    b.yaw(s.body.yaw);
+    b.vx(s.body.vx);
+    for (std::size_t i = 0; i < kLegCount; ++i) b.grf()[i] = s.legs[i].grf;
+    body_->write(&b);
+    const std::int64_t stamp = monotonic_ns();
+    for (std::size_t i = 0; i < kLegCount; ++i) {
+      msg::LegSensor m;
+      m.run(run_);
+      m.tick(tick);
+      m.t(s.t);
+      m.phase(b.phase());
+      for (std::size_t j = 0; j < 3; ++j) {
+        m.q()[j] = s.legs[i].q[j];
+        m.qd()[j] = s.legs[i].qd[j];
+      }
+      m.grf(s.legs[i].grf);
+      m.contact(s.legs[i].contact);
+      m.stamp_ns(stamp);
+      sensor_[i]->write(&m);
+    }
+  }
+
+  // Takes every command waiting; the ones of this tick fill `got`, and the newest of any tick is the set point.
+  void take_commands(std::uint32_t tick, std::array<bool, kLegCount>& got, std::array<sim::LegSetPoint, kLegCount>& set,
+                     std::array<LegReport, kLegCount>& reports) {
+    for (std::size_t i = 0; i < kLegCount; ++i) {
+      msg::LegCommand c;
+      while (dds::take_one(command_[i], c)) {
+        if (c.run() != run_ || c.tick() > tick) continue;
+        if (c.tick() == tick) got[i] = true;
+        for (std::size_t j = 0; j < 3; ++j) set[i].q[j] = c.q_cmd()[j];
+        reports[i] = {c.gamma1(), c.o1(), c.o2(), c.fe(), {c.q_cmd()[0], c.q_cmd()[1], c.q_cmd()[2]}, c.rfx_hip2(), c.rfx_knee()};
+      }
+    }
+  }
+
+  void update_liveliness(double t, std::array<bool, kLegCount>& alive, sim::Plant& plant, bool limp) {
+    for (std::size_t i = 0; i < kLegCount; ++i) {
+      const bool now = dds::alive_writers(command_[i]) > 0;
+      if (now == alive[i]) continue;
+      alive[i] = now;
+      event(t, now ? "leg_rejoined" : "leg_lost", leg_name(static_cast<int>(i)));
+      if (limp) plant.set_leg_enabled(static_cast<int>(i), now);
+    }
+  }
+
+  dds::Node node_;
+  dds::fdds::DataReader* control_;
+  dds::fdds::DataReader* status_in_;
+  dds::fdds::DataWriter* body_;
+  dds::fdds::DataWriter* telemetry_;
+  dds::fdds::DataWriter* event_;
+  dds::StatusPublisher status_;
+  std::array<dds::fdds::DataWriter*, kLegCount> sensor_{};
+  std::array<dds::fdds::DataReader*, kLegCount> command_{};
+  dds::fdds::WaitSet control_ws_, commands_ws_;
+  std::uint64_t run_ = 0;
+};
+
+}  // namespace
+}  // namespace neuroloco
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "The Simbody plant as a DDS process: publishes leg/<L>/sensor and body/state each control tick, collects\n"
+      "leg/<L>/command, integrates, and records run/telemetry. The scenario comes from run/control."};
+  int domain = -1;
+  app.add_option("--domain", domain, "DDS domain id (default: $NEUROLOCO_DOMAIN or 0)")->check(CLI::Range(0, 232));
+  CLI11_PARSE(app, argc, argv);
+  neuroloco::install_stop_handlers();
+  try {
+    neuroloco::SimulatorProcess p(domain >= 0 ? domain : neuroloco::dds::default_domain());
+    return p.run();
+  } catch (const std::exception& e) {
+    std::cerr << "simulator: " << e.what() << "\n";
+    return 1;
+  }
+}
