@@ -19,3 +19,8 @@ target_compile_definitions(neuroloco_plant PUBLIC NEUROLOCO_ROBOTS_DIR="${PROJEC
 # Real-time factor (standing, scripted trot), step-halving accuracy, and a fixed run for callgrind.
 add_executable(plant_bench bench/plant_bench.cpp)
 target_link_libraries(plant_bench PRIVATE neuroloco_plant neuroloco_warnings)
+
+# The DDS process: a thin shell over the plant (and the run's scenario and telemetry records).
+find_package(CLI11 REQUIRED)
+add_executable(simulator main.cpp)
+target_link_libraries(simulator PRIVATE neuroloco_plant neuroloco_run_dds neuroloco_dds CLI11::CLI11 neuroloco_warnings)

@@ -4,7 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <sstream>
+#include <cstdio>
 
 namespace neuroloco {
 
@@ -85,10 +85,13 @@ std::string closest_key(const std::string& key, const std::vector<std::string>& 
 }
 
 std::string format_number(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
+  // The shortest text that reads back as the same double, so resolved files round-trip exactly.
+  char buf[40];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
 }
 
 }  // namespace neuroloco

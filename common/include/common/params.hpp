@@ -41,6 +41,9 @@ double parse_real(const std::string& where, const std::string& text);
 int parse_integer(const std::string& where, const std::string& text);
 bool parse_bool(const std::string& where, const std::string& text);
 
+// The shortest decimal text that reads back as exactly `v`.
+std::string format_number(double v);
+
 // The closest known key to `key` by edit distance, or "" if nothing is close (for "did you mean").
 std::string closest_key(const std::string& key, const std::vector<std::string>& known);
 
@@ -167,7 +170,7 @@ class ParamTable {
       std::string rest = p.key;
       for (std::size_t dot; (dot = rest.find('.')) != std::string::npos; rest = rest.substr(dot + 1))
         leaf.reset(leaf[rest.substr(0, dot)]);
-      if (p.field.index() == 0) leaf[rest] = s.*std::get<0>(p.field);
+      if (p.field.index() == 0) leaf[rest] = format_number(s.*std::get<0>(p.field));
       if (p.field.index() == 1) leaf[rest] = s.*std::get<1>(p.field);
       if (p.field.index() == 2) leaf[rest] = s.*std::get<2>(p.field);
       if (p.field.index() == 3) leaf[rest] = s.*std::get<3>(p.field);
@@ -257,7 +260,6 @@ class ParamTable {
   std::function<void(const S&)> cross_check_;
 };
 
-std::string format_number(double v);
 template <class S>
 std::string ParamTable<S>::num(double v) {
   return format_number(v);
