@@ -40,6 +40,7 @@ add_subdirectory(common)
 add_subdirectory(leg_controller)
 add_subdirectory(body_reflex)
 add_subdirectory(simulator)
+add_subdirectory(orchestrator)
 
 if(NEUROLOCO_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,219 @@
+#include "analysis/summary_json.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+#include <variant>
+
+namespace neuroloco::analysis {
+
+namespace {
+
+template <class F>
+Json per_leg(F value) {
+  Json o = Json::object();
+  for (int leg = 0; leg < kLegs; ++leg) o.set(kLegNames[static_cast<std::size_t>(leg)], value(static_cast<std::size_t>(leg)));
+  return o;
+}
+
+Json gamma_section(const std::array<GammaStats, kLegs>& g) {
+  Json o = Json::object();
+  o.set("gamma_mean", per_leg([&](std::size_t l) { return Json(g[l].mean); }));
+  o.set("gamma_min", per_leg([&](std::size_t l) { return Json(g[l].min); }));
+  o.set("gamma_max", per_leg([&](std::size_t l) { return Json(g[l].max); }));
+  return o;
+}
+
+Json options_json(const AnalysisOptions& o) {
+  Json j = Json::object();
+  for (const auto& p : analysis_param_table().params()) {
+    std::visit(
+        [&](auto member) {
+          using T = std::decay_t<decltype(o.*member)>;
+          if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, std::string>)
+            j.set(p.key, Json(o.*member));
+          else
+            j.set(p.key, Json(static_cast<double>(o.*member)));
+        },
+        p.field);
+  }
+  return j;
+}
+
+std::string fmt(double v, const char* f = "%.3f") {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string csv_num(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  return buf;
+}
+
+}  // namespace
+
+Json summary_to_json(const GaitSummary& s) {
+  Json root = Json::object();
+
+  Json gait = Json::object();
+  Json rel = Json::object();
+  for (std::size_t j = 0; j < 3; ++j) {
+    Json p = Json::object();
+    p.set("mean", s.relative_phase[j].mean);
+    p.set("std", s.relative_phase[j].std);
+    p.set("n", s.relative_phase[j].n);
+    rel.set(kLegNames[static_cast<std::size_t>(kPhaseLegs[j])], p);
+  }
+  gait.set("relative_phase", rel);
+  gait.set("converged", s.convergence.converged);
+  gait.set("convergence_time_s", s.convergence.time_after_drop_s);
+  Json win = Json::object();
+  win.set("start_s", s.convergence.window_start_s);
+  win.set("end_s", s.convergence.window_end_s);
+  gait.set("convergence_window", win);
+  gait.set("first_stable_window_end_s", s.convergence.first_stable_window_end_s);
+  gait.set("name", to_string(s.gait.name));
+  Json nearest = Json::object();
+  nearest.set("name", std::isfinite(s.gait.distance) ? Json(to_string(s.gait.nearest)) : Json());
+  nearest.set("distance", s.gait.distance);
+  gait.set("nearest", nearest);
+  gait.set("stride_s", per_leg([&](std::size_t l) { return Json(s.legs[l].stride_s); }));
+  gait.set("duty_factor", per_leg([&](std::size_t l) { return Json(s.legs[l].duty_factor); }));
+  gait.set("swing_clearance_m", per_leg([&](std::size_t l) { return Json(s.legs[l].swing_clearance_m); }));
+  gait.set("stance_pieces_per_stride", per_leg([&](std::size_t l) { return Json(s.legs[l].stance_pieces_per_stride); }));
+  gait.set("strides_in_window", per_leg([&](std::size_t l) { return Json(s.legs[l].strides_in_window); }));
+  gait.set("contact_flickers_ignored", per_leg([&](std::size_t l) { return Json(s.legs[l].flickers_ignored); }));
+  Json diff = Json::object();
+  diff.set("LF_RF", s.checks.lf_rf);
+  diff.set("LH_RH", s.checks.lh_rh);
+  diff.set("RH_after_RF", s.checks.rh_lag);
+  diff.set("LH_after_LF", s.checks.lh_lag);
+  gait.set("phase_differences", diff);
+  Json ck = Json::object();
+  const GaitChecks& c = s.checks;
+  ck.set("stable", c.stable);
+  ck.set("converged_in_time", c.converged_in_time);
+  ck.set("lf_rf_alternate", c.lf_rf_alternate);
+  ck.set("lh_rh_alternate", c.lh_rh_alternate);
+  ck.set("rh_follows_rf", c.rh_follows_rf);
+  ck.set("lh_follows_lf", c.lh_follows_lf);
+  ck.set("duty_factor_ok", c.duty_factor_ok);
+  ck.set("swing_clearance_ok", c.swing_clearance_ok);
+  ck.set("speed_ok", c.speed_ok);
+  ck.set("no_fall", c.no_fall);
+  ck.set("all", c.all);
+  gait.set("checks", ck);
+  root.set("gait", gait);
+
+  Json motion = Json::object();
+  motion.set("distance_m", s.motion.distance_m);
+  motion.set("speed_last5_mps", s.motion.speed_mps);
+  motion.set("speed_window_s", s.motion.speed_window_s);
+  root.set("motion", motion);
+
+  Json stab = Json::object();
+  stab.set("max_abs_roll", s.stability.max_abs_roll);
+  stab.set("max_abs_pitch", s.stability.max_abs_pitch);
+  stab.set("min_z_m", s.stability.min_z);
+  stab.set("fell", s.stability.fell);
+  stab.set("fall_time_s", s.stability.fall_time_s);
+  stab.set("fall_cause", s.stability.fell ? Json(s.stability.fall_cause) : Json());
+  root.set("stability", stab);
+
+  Json learning = gamma_section(s.learning.final_window);
+  learning.set("running", gamma_section(s.learning.running));
+  root.set("learning", learning);
+
+  Json an = Json::object();
+  an.set("drop_s", s.drop_s);
+  an.set("end_s", s.end_s);
+  an.set("dt_s", s.dt_s);
+  an.set("ignored_trailing_lines", static_cast<unsigned long>(s.ignored_trailing_lines));
+  an.set("options", options_json(s.options));
+  root.set("analysis", an);
+  return root;
+}
+
+std::string summary_json_text(const GaitSummary& s) { return summary_to_json(s).dump(2); }
+
+std::string merge_summary_json(const std::string& existing, const GaitSummary& s) {
+  bool blank = true;
+  for (char c : existing) blank = blank && (c == ' ' || c == '\n' || c == '\r' || c == '\t');
+  Json root = blank ? Json::object() : Json::parse(existing);
+  if (!root.is_object()) throw JsonError("JSON: summary is not an object");
+  const Json ours = summary_to_json(s);
+  for (const auto& [key, value] : ours.members()) root.set(key, value);
+  return root.dump(2);
+}
+
+void write_phase_series_csv(std::ostream& out, const GaitSummary& s) {
+  out << "t_rf_onset,rf_stride_s,RH,LF,LH,RH_onsets,LF_onsets,LH_onsets\n";
+  for (const auto& r : s.phase_series) {
+    out << csv_num(r.t_rf_onset) << ',' << csv_num(r.rf_stride_s);
+    for (double p : r.phase) out << ',' << csv_num(p);
+    for (int k : r.onsets) out << ',' << k;
+    out << '\n';
+  }
+}
+
+void write_stance_csv(std::ostream& out, const GaitSummary& s) {
+  out << "leg,start_s,end_s,step_onset\n";
+  for (int leg = 0; leg < kLegs; ++leg)
+    for (const auto& p : s.legs[static_cast<std::size_t>(leg)].stance)
+      out << kLegNames[static_cast<std::size_t>(leg)] << ',' << csv_num(p.start_s) << ',' << csv_num(p.end_s) << ','
+          << (p.step_onset ? 1 : 0) << '\n';
+}
+
+std::string human_summary(const GaitSummary& s) {
+  std::string o;
+  if (!s.has_drop) return "no tick in the running phase: nothing to analyse\n";
+  const double w = s.options.window_s;
+  o += "running " + fmt(s.drop_s, "%.2f") + " - " + fmt(s.end_s, "%.2f") + " s (drop at " + fmt(s.drop_s, "%.2f") +
+       " s), final window " + fmt(w, "%.1f") + " s\n";
+  if (s.ignored_trailing_lines) o += "ignored a truncated last line of the telemetry\n";
+  o += "gait: " + std::string(to_string(s.gait.name));
+  if (s.convergence.converged)
+    o += ", converged " + fmt(s.convergence.time_after_drop_s, "%.2f") + " s after the drop (window " +
+         fmt(s.convergence.window_start_s, "%.2f") + "-" + fmt(s.convergence.window_end_s, "%.2f") + " s)";
+  else
+    o += ", not converged";
+  if (std::isfinite(s.gait.distance))
+    o += "; nearest " + std::string(to_string(s.gait.nearest)) + " at " + fmt(s.gait.distance) + " cycle";
+  o += "\n  relative phase to RF (final window):";
+  for (std::size_t j = 0; j < 3; ++j)
+    o += std::string("  ") + kLegNames[static_cast<std::size_t>(kPhaseLegs[j])] + " " + fmt(s.relative_phase[j].mean) +
+         " +- " + fmt(s.relative_phase[j].std) + " (n " + std::to_string(s.relative_phase[j].n) + ")";
+  o += "\n  leg  stride_s  duty  clearance_mm  pieces/stride  strides  flickers  gamma mean [min, max]\n";
+  for (std::size_t l = 0; l < kLegs; ++l) {
+    const LegGait& g = s.legs[l];
+    const GammaStats& ga = s.learning.final_window[l];
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-3s  %8s  %4s  %12s  %13s  %7d  %8d  %s [%s, %s]\n", kLegNames[l],
+                  fmt(g.stride_s).c_str(), fmt(g.duty_factor, "%.2f").c_str(),
+                  fmt(g.swing_clearance_m * 1000, "%.1f").c_str(), fmt(g.stance_pieces_per_stride, "%.2f").c_str(),
+                  g.strides_in_window, g.flickers_ignored, fmt(ga.mean).c_str(), fmt(ga.min).c_str(),
+                  fmt(ga.max).c_str());
+    o += line;
+  }
+  o += "motion: " + fmt(s.motion.distance_m) + " m since the drop, " + fmt(s.motion.speed_mps) + " m/s over the last " +
+       fmt(s.motion.speed_window_s, "%.1f") + " s\n";
+  o += "stability: max |roll| " + fmt(s.stability.max_abs_roll) + " rad, max |pitch| " +
+       fmt(s.stability.max_abs_pitch) + " rad, " +
+       (s.stability.fell ? "FELL at " + fmt(s.stability.fall_time_s, "%.2f") + " s (" + s.stability.fall_cause + ")"
+                         : std::string("no fall")) +
+       "\n";
+  const GaitChecks& c = s.checks;
+  auto yn = [](bool b) { return b ? "yes" : "NO"; };
+  o += std::string("issue 5 checks: ") + (c.all ? "all pass" : "not all pass") + " (stable " + yn(c.stable) +
+       ", in time " + yn(c.converged_in_time) + ", LF-RF alternate " + yn(c.lf_rf_alternate) + ", LH-RH alternate " +
+       yn(c.lh_rh_alternate) + ", RH follows RF " + yn(c.rh_follows_rf) + ", LH follows LF " + yn(c.lh_follows_lf) +
+       ", duty " + yn(c.duty_factor_ok) + ", clearance " + yn(c.swing_clearance_ok) + ", speed " + yn(c.speed_ok) +
+       ", no fall " + yn(c.no_fall) + ")\n";
+  return o;
+}
+
+}  // namespace neuroloco::analysis
