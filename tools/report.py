@@ -1,0 +1,474 @@
+#!/usr/bin/python3
+"""Figures and a one-page report of one or more run directories (docs/analysis.md).
+
+For each RUN_DIR it draws, as PNG into RUN_DIR/figures/: the gait diagram (stance black, swing white, one row per
+leg RF, RH, LF, LH, the drop marked), the feedback gains gamma per leg, the relative phases of RH, LF, LH to RF
+over time (from stance onsets, one point per RF stride), roll and pitch, and the forward displacement x; and it
+writes RUN_DIR/report.md embedding them with the figures of summary.json. Given several runs it also draws the
+same quantities side by side (compare.png) and overlaid (compare_overlay.png), with compare.md, into --out
+(default: the first run's directory).
+
+The gait figures come from the C++ analysis (analyze_run writes summary.json, stance.csv and gait_phases.csv);
+when those are missing or older than telemetry.csv this script runs analyze_run first. Run it with Debian's
+/usr/bin/python3 (matplotlib and numpy from Debian).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.patches  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+LEGS = ["RF", "RH", "LF", "LH"]
+PHASE_LEGS = ["RH", "LF", "LH"]
+LEG_COLOURS = {"RF": "tab:blue", "RH": "tab:orange", "LF": "tab:green", "LH": "tab:red"}
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+FIGURES = ["gait_diagram", "gamma", "relative_phase", "attitude", "displacement"]
+
+
+# ---------------------------------------------------------------- reading a run
+
+def read_telemetry(path):
+    """Columns needed for the figures, as numpy arrays; a truncated last line is ignored (as the C++ reader)."""
+    with open(path, newline="") as f:
+        text = f.read()
+    lines = text.split("\n")
+    if lines and lines[-1] == "":
+        lines.pop()  # the file ended with a newline
+    elif lines:
+        lines.pop()  # the last line was cut mid-write
+    if not lines:
+        sys.exit(f"report: {path} is empty")
+    header = [h.strip() for h in lines[0].rstrip("\r").split(",")]
+    want = ["t", "phase", "x", "z", "roll", "pitch"] + [f"{leg}_{c}" for leg in LEGS for c in ("contact", "gamma")]
+    missing = [w for w in want if w not in header]
+    if missing:
+        sys.exit(f"report: {path} lacks column(s) {', '.join(missing)}")
+    idx = {h: i for i, h in enumerate(header)}
+    rows = [r for r in csv.reader(line.rstrip("\r") for line in lines[1:] if line.strip()) if len(r) == len(header)]
+    cols = {}
+    for w in want:
+        i = idx[w]
+        if w == "phase":
+            cols[w] = np.array([r[i].strip() == "running" for r in rows])
+        else:
+            cols[w] = np.array([float(r[i]) for r in rows])
+    return cols
+
+
+def read_csv_rows(path):
+    if not os.path.exists(path):
+        return None
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def num(v):
+    return float("nan") if v in (None, "") else float(v)
+
+
+def find_analyzer(explicit):
+    candidates = [explicit, os.environ.get("NEUROLOCO_ANALYZE_RUN"),
+                  os.path.join(REPO, "build", "bin", "analyze_run"),
+                  os.path.join(REPO, "build-analysis", "bin", "analyze_run"), shutil.which("analyze_run")]
+    for c in candidates:
+        if c and os.path.isfile(c) and os.access(c, os.X_OK):
+            return c
+    return None
+
+
+def ensure_analysis(run_dir, analyzer):
+    """Runs analyze_run when its outputs are missing or older than the telemetry. Returns False if it could not."""
+    tel = os.path.join(run_dir, "telemetry.csv")
+    outs = [os.path.join(run_dir, n) for n in ("summary.json", "stance.csv", "gait_phases.csv")]
+    fresh = all(os.path.exists(o) and os.path.getmtime(o) >= os.path.getmtime(tel) for o in outs)
+    if fresh:
+        with open(outs[0]) as f:
+            fresh = "gait" in json.load(f)
+    if fresh:
+        return True
+    exe = find_analyzer(analyzer)
+    if not exe:
+        print(f"report: {run_dir}: no analyze_run found (build it, or pass --analyzer); "
+              "drawing from raw contacts without the summary", file=sys.stderr)
+        return False
+    subprocess.run([exe, run_dir, "--quiet"], check=True)
+    return True
+
+
+class Run:
+    def __init__(self, run_dir, analyzer):
+        self.dir = run_dir
+        self.name = os.path.basename(os.path.normpath(run_dir))
+        tel = os.path.join(run_dir, "telemetry.csv")
+        if not os.path.exists(tel):
+            sys.exit(f"report: {tel} does not exist")
+        self.analysed = ensure_analysis(run_dir, analyzer)
+        self.tel = read_telemetry(tel)
+        self.summary = {}
+        sp = os.path.join(run_dir, "summary.json")
+        if os.path.exists(sp):
+            with open(sp) as f:
+                self.summary = json.load(f)
+        self.stance = self._stance()
+        self.phases = read_csv_rows(os.path.join(run_dir, "gait_phases.csv")) or []
+        t, running = self.tel["t"], self.tel["phase"]
+        self.drop = float(t[running][0]) if running.any() else None
+
+    def _stance(self):
+        """{leg: [(start, duration), ...]}: the analysis's debounced stance, or raw L_contact as a fallback."""
+        rows = read_csv_rows(os.path.join(self.dir, "stance.csv")) if self.analysed else None
+        out = {leg: [] for leg in LEGS}
+        if rows is not None:
+            for r in rows:
+                s, e = float(r["start_s"]), float(r["end_s"])
+                out[r["leg"]].append((s, e - s))
+            self.stance_source = "debounced stance (analysis)"
+            return out
+        t = self.tel["t"]
+        dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
+        for leg in LEGS:
+            c = self.tel[f"{leg}_contact"] >= 0.5
+            edges = np.flatnonzero(np.diff(np.concatenate([[0], c.astype(int), [0]])))
+            for b, e in zip(edges[::2], edges[1::2]):
+                out[leg].append((t[b], (t[e - 1] - t[b]) + dt))
+        self.stance_source = "raw L_contact (no analysis)"
+        return out
+
+    def gait(self, key, default=None):
+        return self.summary.get("gait", {}).get(key, default)
+
+    def window(self):
+        w = self.gait("convergence_window") or {}
+        s, e = w.get("start_s"), w.get("end_s")
+        return (s, e) if s is not None and e is not None else None
+
+
+# ---------------------------------------------------------------- drawing
+
+def mark_events(ax, run, label=True):
+    if run.drop is not None:
+        ax.axvline(run.drop, color="tab:purple", ls="--", lw=1.2, label="drop" if label else None)
+    w = run.window()
+    if w:
+        ax.axvspan(w[0], w[1], color="tab:green", alpha=0.08, lw=0,
+                   label="convergence window" if label else None)
+    st = run.summary.get("stability", {})
+    if st.get("fell") and st.get("fall_time_s") is not None:
+        ax.axvline(st["fall_time_s"], color="k", ls=":", lw=1.5, label="fall" if label else None)
+
+
+def draw_gait_diagram(ax, run, label=True):
+    for row, leg in enumerate(LEGS):
+        y = len(LEGS) - 1 - row
+        ax.broken_barh(run.stance[leg], (y + 0.1, 0.8), facecolors="black", edgecolor="none")
+    ax.set_yticks([i + 0.5 for i in range(len(LEGS))])
+    ax.set_yticklabels(list(reversed(LEGS)))
+    ax.set_ylim(0, len(LEGS))
+    ax.set_facecolor("white")
+    mark_events(ax, run, label)
+    ax.set_xlim(run.tel["t"][0], run.tel["t"][-1])
+
+
+def draw_gamma(ax, run, label=True):
+    for leg in LEGS:
+        ax.plot(run.tel["t"], run.tel[f"{leg}_gamma"], lw=1, color=LEG_COLOURS[leg], label=leg if label else None)
+    ax.set_ylabel("gamma1")
+    mark_events(ax, run, False)
+
+
+def phase_lines(t, p):
+    """Breaks a phase trace where it wraps between 0 and 1, so that no line crosses the plot."""
+    t, p = np.asarray(t, float), np.asarray(p, float)
+    keep = ~np.isnan(p)
+    t, p = t[keep], p[keep]
+    if len(p) < 2:
+        return t, p
+    jumps = np.flatnonzero(np.abs(np.diff(p)) > 0.5) + 1
+    return np.insert(t, jumps, np.nan), np.insert(p, jumps, np.nan)
+
+
+def draw_relative_phase(ax, run, label=True):
+    t = [num(r["t_rf_onset"]) for r in run.phases]
+    for leg in PHASE_LEGS:
+        p = [num(r[leg]) for r in run.phases]
+        lt, lp = phase_lines(t, p)
+        ax.plot(lt, lp, "-", lw=0.8, color=LEG_COLOURS[leg], alpha=0.6)
+        ax.plot(t, p, "o", ms=3, color=LEG_COLOURS[leg], label=f"{leg} - RF" if label else None)
+    for y in (0.25, 0.5, 0.75):
+        ax.axhline(y, color="0.8", lw=0.6, zorder=0)
+    ax.set_ylim(-0.02, 1.02)
+    ax.set_yticks([0, 0.25, 0.5, 0.75, 1])
+    ax.set_ylabel("phase to RF (cycle)")
+    mark_events(ax, run, False)
+    ax.set_xlim(run.tel["t"][0], run.tel["t"][-1])
+
+
+def draw_angle(ax, run, key, label=True):
+    a = np.angle(np.exp(1j * run.tel[key]))  # wrapped into (-pi, pi] as the analysis does
+    ax.plot(run.tel["t"], a, lw=1, color="tab:blue" if key == "roll" else "tab:red", label=key if label else None)
+    ax.axhline(0.5, color="0.6", ls=":", lw=0.8)
+    ax.axhline(-0.5, color="0.6", ls=":", lw=0.8)
+    ax.set_ylabel(f"{key} (rad)")
+    mark_events(ax, run, False)
+
+
+def draw_x(ax, run, label=True):
+    ax.plot(run.tel["t"], run.tel["x"], lw=1.2, color="tab:blue", label="trunk x" if label else None)
+    ax.set_ylabel("x (m)")
+    mark_events(ax, run, False)
+
+
+def finish(fig, path, layout=True):
+    if layout:
+        fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def fmt(v, f="{:.3f}"):
+    return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else f.format(v)
+
+
+def title(run):
+    g = run.summary.get("gait", {})
+    if not g:
+        return run.name
+    conv = (f"converged {fmt(g.get('convergence_time_s'), '{:.1f}')} s after the drop" if g.get("converged")
+            else "not converged")
+    return f"{run.name}: {g.get('name', '?')}, {conv}"
+
+
+def draw_run(run):
+    fig_dir = os.path.join(run.dir, "figures")
+    os.makedirs(fig_dir, exist_ok=True)
+    out = {}
+
+    fig, ax = plt.subplots(figsize=(11, 2.8))
+    draw_gait_diagram(ax, run)
+    ax.set_xlabel("time (s)")
+    ax.set_title(f"Gait diagram, {run.stance_source}: stance black, swing white. {title(run)}", fontsize=9)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), fontsize=7, frameon=False)
+    out["gait_diagram"] = finish(fig, os.path.join(fig_dir, "gait_diagram.png"))
+    # A zoom on the last 5 s makes single steps readable in long runs.
+    end = run.tel["t"][-1]
+    fig, ax = plt.subplots(figsize=(11, 2.4))
+    draw_gait_diagram(ax, run, label=False)
+    ax.set_xlim(max(run.tel["t"][0], end - 5), end)
+    ax.set_xlabel("time (s)")
+    ax.set_title("Gait diagram, last 5 s", fontsize=9)
+    out["gait_diagram_last5"] = finish(fig, os.path.join(fig_dir, "gait_diagram_last5.png"))
+
+    fig, ax = plt.subplots(figsize=(11, 3))
+    draw_gamma(ax, run)
+    ax.set_xlabel("time (s)")
+    ax.set_title("Feedback gain gamma1 per leg (dual-rate learner, Eq. 5)", fontsize=9)
+    ax.legend(loc="lower right", fontsize=7, ncol=4)
+    ax.grid(alpha=0.3)
+    out["gamma"] = finish(fig, os.path.join(fig_dir, "gamma.png"))
+
+    fig, ax = plt.subplots(figsize=(11, 3.2))
+    draw_relative_phase(ax, run)
+    ax.set_xlabel("time of the RF stance onset (s)")
+    ax.set_title("Relative phases from stance onsets, one point per RF stride", fontsize=9)
+    ax.legend(loc="upper right", fontsize=7, ncol=3, framealpha=0.9)
+    out["relative_phase"] = finish(fig, os.path.join(fig_dir, "relative_phase.png"))
+
+    fig, axs = plt.subplots(2, 1, figsize=(11, 4.2), sharex=True)
+    draw_angle(axs[0], run, "roll")
+    draw_angle(axs[1], run, "pitch")
+    mark_events(axs[0], run, True)
+    axs[0].legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), fontsize=7, frameon=False)
+    axs[0].set_title("Body attitude, wrapped to (-pi, pi] (grey dotted: the 0.5 rad fall limit)", fontsize=9)
+    axs[1].set_xlabel("time (s)")
+    for a in axs:
+        a.grid(alpha=0.3)
+    out["attitude"] = finish(fig, os.path.join(fig_dir, "attitude.png"))
+
+    fig, ax = plt.subplots(figsize=(11, 3))
+    draw_x(ax, run)
+    m = run.summary.get("motion", {})
+    ax.set_title(f"Forward displacement: {fmt(m.get('distance_m'))} m after the drop, "
+                 f"{fmt(m.get('speed_last5_mps'))} m/s over the last {fmt(m.get('speed_window_s'), '{:.0f}')} s",
+                 fontsize=9)
+    ax.set_xlabel("time (s)")
+    ax.grid(alpha=0.3)
+    out["displacement"] = finish(fig, os.path.join(fig_dir, "displacement.png"))
+    return out
+
+
+def draw_compare(runs, out_dir):
+    os.makedirs(out_dir, exist_ok=True)
+    n = len(runs)
+    rows = [("gait diagram", draw_gait_diagram), ("gamma1", draw_gamma), ("relative phase", draw_relative_phase),
+            ("roll", lambda a, r, label: draw_angle(a, r, "roll", label)),
+            ("pitch", lambda a, r, label: draw_angle(a, r, "pitch", label)), ("x", draw_x)]
+    fig, axs = plt.subplots(len(rows), n, figsize=(5.2 * n, 2.0 * len(rows)), sharex="col", sharey="row",
+                            squeeze=False)
+    for c, run in enumerate(runs):
+        for r, (_, draw) in enumerate(rows):
+            draw(axs[r][c], run, label=False)
+            axs[r][c].grid(alpha=0.25)
+        axs[0][c].set_title(title(run), fontsize=8)
+        axs[-1][c].set_xlabel("time (s)")
+    for r, (name, _) in enumerate(rows):
+        for c in range(1, n):
+            axs[r][c].set_ylabel("")
+        if name != "gait diagram":
+            axs[r][0].set_ylabel(name)
+    handles = [plt.Line2D([], [], color=LEG_COLOURS[leg], lw=2, label=leg) for leg in LEGS]
+    handles += [plt.Line2D([], [], color="tab:purple", ls="--", label="drop"),
+                plt.Line2D([], [], color="k", ls=":", label="fall"),
+                matplotlib.patches.Patch(color="tab:green", alpha=0.15, label="convergence window")]
+    fig.legend(handles=handles, loc="upper center", ncol=len(handles), fontsize=8, frameon=False,
+               bbox_to_anchor=(0.5, 1.0))
+    fig.tight_layout(rect=(0, 0, 1, 0.97))
+    paths = {"compare": finish(fig, os.path.join(out_dir, "compare.png"), layout=False)}
+
+    fig, axs = plt.subplots(3, 1, figsize=(11, 7), sharex=True)
+    for run in runs:
+        line, = axs[0].plot(run.tel["t"], np.angle(np.exp(1j * run.tel["roll"])), lw=1, label=run.name)
+        axs[1].plot(run.tel["t"], np.angle(np.exp(1j * run.tel["pitch"])), lw=1, color=line.get_color())
+        axs[2].plot(run.tel["t"], run.tel["x"], lw=1.2, color=line.get_color())
+        if run.drop is not None:
+            for a in axs:
+                a.axvline(run.drop, color=line.get_color(), ls="--", lw=0.8)
+    for a, lab in zip(axs, ("roll (rad)", "pitch (rad)", "x (m)")):
+        a.set_ylabel(lab)
+        a.grid(alpha=0.3)
+    axs[0].legend(fontsize=8)
+    axs[0].set_title("Runs overlaid (dashed: drops)", fontsize=9)
+    axs[2].set_xlabel("time (s)")
+    paths["compare_overlay"] = finish(fig, os.path.join(out_dir, "compare_overlay.png"))
+    return paths
+
+
+# ---------------------------------------------------------------- the one-page report
+
+def yes(b):
+    return "yes" if b else "**no**"
+
+
+def summary_tables(run):
+    s = run.summary
+    g, m, st, ln = s.get("gait", {}), s.get("motion", {}), s.get("stability", {}), s.get("learning", {})
+    out = []
+    if not g:
+        return ["No gait analysis (run analyze_run on this directory)."]
+    rp = g.get("relative_phase", {})
+    conv = (f"yes, {fmt(g.get('convergence_time_s'), '{:.2f}')} s after the drop (window "
+            f"{fmt(g.get('convergence_window', {}).get('start_s'), '{:.2f}')}-"
+            f"{fmt(g.get('convergence_window', {}).get('end_s'), '{:.2f}')} s)" if g.get("converged") else "**no**")
+    near = g.get("nearest", {})
+    out += ["| figure | value |", "|---|---|",
+            f"| gait | {g.get('name')} (nearest pattern {near.get('name')}, {fmt(near.get('distance'))} cycle) |",
+            f"| converged | {conv} |"]
+    for leg in PHASE_LEGS:
+        p = rp.get(leg, {})
+        out.append(f"| phase {leg} - RF (final window) | {fmt(p.get('mean'))} +- {fmt(p.get('std'))} "
+                   f"cycle (n {p.get('n')}) |")
+    out += [f"| distance after the drop | {fmt(m.get('distance_m'))} m |",
+            f"| speed, last {fmt(m.get('speed_window_s'), '{:.0f}')} s | {fmt(m.get('speed_last5_mps'))} m/s |",
+            f"| max abs roll / pitch | {fmt(st.get('max_abs_roll'))} / {fmt(st.get('max_abs_pitch'))} rad |",
+            f"| fell | {'**yes** at ' + fmt(st.get('fall_time_s'), '{:.2f}') + ' s (' + str(st.get('fall_cause')) + ')' if st.get('fell') else 'no'} |",
+            ""]
+    out += ["| leg | stride (s) | duty factor | swing clearance (mm) | stance pieces / stride | strides | "
+            "flickers ignored | gamma mean [min, max], final window |", "|---|---|---|---|---|---|---|---|"]
+    for leg in LEGS:
+        cl = g.get("swing_clearance_m", {}).get(leg)
+        out.append(
+            f"| {leg} | {fmt(g.get('stride_s', {}).get(leg))} | {fmt(g.get('duty_factor', {}).get(leg), '{:.2f}')} | "
+            f"{fmt(cl * 1000 if cl is not None else None, '{:.1f}')} | "
+            f"{fmt(g.get('stance_pieces_per_stride', {}).get(leg), '{:.2f}')} | "
+            f"{g.get('strides_in_window', {}).get(leg)} | {g.get('contact_flickers_ignored', {}).get(leg)} | "
+            f"{fmt(ln.get('gamma_mean', {}).get(leg))} [{fmt(ln.get('gamma_min', {}).get(leg))}, "
+            f"{fmt(ln.get('gamma_max', {}).get(leg))}] |")
+    ck = g.get("checks", {})
+    if ck:
+        out += ["", "Issue 5 requirement checks: " + ", ".join(f"{k} {yes(v)}" for k, v in ck.items()) + "."]
+    timing = s.get("timing")
+    if isinstance(timing, dict) and timing:
+        out += ["", "Timing: " + ", ".join(f"{k} {v}" for k, v in timing.items()) + "."]
+    opts = s.get("analysis", {}).get("options", {})
+    if opts:
+        out += ["", "Analysis options (docs/analysis.md): " + ", ".join(f"{k} = {v}" for k, v in opts.items()) + "."]
+    return out
+
+
+def write_report(run, figs):
+    lines = [f"# Run {run.name}", "",
+             f"{title(run)}. Drop at {fmt(run.drop, '{:.2f}')} s; figures from `telemetry.csv`, gait figures from "
+             f"`summary.json` (analyze_run; definitions in docs/analysis.md).", ""]
+    lines += summary_tables(run)
+    lines.append("")
+    captions = {"gait_diagram": "Gait diagram (stance black)", "gait_diagram_last5": "Gait diagram, last 5 s",
+                "gamma": "Feedback gains", "relative_phase": "Relative phases",
+                "attitude": "Roll and pitch", "displacement": "Forward displacement"}
+    for key, path in figs.items():
+        lines.append(f"![{captions.get(key, key)}]({os.path.relpath(path, run.dir)})")
+        lines.append("")
+    path = os.path.join(run.dir, "report.md")
+    with open(path, "w") as f:
+        f.write("\n".join(lines))
+    return path
+
+
+def write_compare_report(runs, paths, out_dir):
+    lines = ["# Runs side by side", "",
+             "| run | gait | converged after drop (s) | LF-RF | LH-RH | speed (m/s) | distance (m) | max roll | "
+             "max pitch | fell |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in runs:
+        g, m, st = r.summary.get("gait", {}), r.summary.get("motion", {}), r.summary.get("stability", {})
+        d = g.get("phase_differences", {})
+        lines.append(f"| {r.name} | {g.get('name')} | {fmt(g.get('convergence_time_s'), '{:.2f}')} | "
+                     f"{fmt(d.get('LF_RF'))} | {fmt(d.get('LH_RH'))} | {fmt(m.get('speed_last5_mps'))} | "
+                     f"{fmt(m.get('distance_m'))} | {fmt(st.get('max_abs_roll'))} | {fmt(st.get('max_abs_pitch'))} | "
+                     f"{'yes' if st.get('fell') else 'no'} |")
+    lines.append("")
+    for key, p in paths.items():
+        lines += [f"![{key}]({os.path.relpath(p, out_dir)})", ""]
+    path = os.path.join(out_dir, "compare.md")
+    with open(path, "w") as f:
+        f.write("\n".join(lines))
+    return path
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+", metavar="RUN_DIR", help="run directories (each with telemetry.csv)")
+    ap.add_argument("--out", help="directory for the side-by-side figures (default: the first run's directory)")
+    ap.add_argument("--analyzer", help="path of analyze_run (default: build/bin or build-analysis/bin of the repo)")
+    ap.add_argument("--check", action="store_true", help="fail unless every figure was written and is non-empty")
+    a = ap.parse_args()
+
+    runs = [Run(d, a.analyzer) for d in a.runs]
+    written = []
+    for run in runs:
+        figs = draw_run(run)
+        written += list(figs.values())
+        written.append(write_report(run, figs))
+        print(f"{run.dir}: {title(run)}; wrote {os.path.join(run.dir, 'report.md')} and figures/")
+    if len(runs) > 1:
+        out_dir = a.out or runs[0].dir
+        paths = draw_compare(runs, os.path.join(out_dir, "figures"))
+        written += list(paths.values())
+        written.append(write_compare_report(runs, paths, out_dir))
+        print(f"side by side: {os.path.join(out_dir, 'compare.md')}")
+    if a.check:
+        bad = [p for p in written if not os.path.exists(p) or os.path.getsize(p) == 0]
+        if bad:
+            sys.exit("report: not written: " + ", ".join(bad))
+
+
+if __name__ == "__main__":
+    main()
