@@ -23,3 +23,4 @@ neuroloco_test(test_leg_controller
 neuroloco_test(test_body_reflex
   SOURCES body_reflex/test_attitude_reflex.cpp
   LIBS neuroloco_reflex)
+add_subdirectory(orchestrator)
