@@ -212,7 +212,7 @@ struct Plant::Impl {
   int root_q = 0;  // first q of the floating base (quaternion w x y z, then position)
   std::array<int, kLegs> spring_q{};
   std::array<bool, kLegs> has_spring{};
-  Vector udot, qdot, u_new;  // scratch, sized once
+  Vector qdot, u_new;  // scratch, sized once
   std::mt19937_64 rng;
   std::array<double, kLegs> grf_noise{};
   double roll_noise = 0, pitch_noise = 0;
@@ -231,12 +231,15 @@ struct Plant::Impl {
   void physics_step(double t_next) {
     MultibodySystem& sys = model->system;
     sys.realize(state, Stage::Acceleration);
-    udot = state.getUDot();
     {
+      const Vector& ud = state.getUDot();
       const Vector& u = state.getU();
-      for (int i = 0; i < u.size(); ++i) u_new[i] = u[i] + h * udot[i];
+      for (int i = 0; i < u.size(); ++i) u_new[i] = u[i] + h * ud[i];
     }
-    state.updU() = u_new;
+    {
+      Vector& u = state.updU();  // element copies: no temporaries, no allocation
+      for (int i = 0; i < u.size(); ++i) u[i] = u_new[i];
+    }
     model->matter.multiplyByN(state, false, u_new, qdot);  // N(q) depends on q only: Position stage is valid
     Vector& q = state.updQ();
     for (int i = 0; i < q.size(); ++i) q[i] += h * qdot[i];
@@ -370,7 +373,6 @@ Plant::Plant(const std::string& urdf_path, const PlantParams& params, const Terr
     base.lock(m.state, Motion::Position);
   }
   sm.system.realize(m.state, Stage::Velocity);
-  m.udot.resize(m.state.getNU());
   m.u_new.resize(m.state.getNU());
   m.qdot.resize(m.state.getNQ());
   m.rng.seed(static_cast<std::uint64_t>(params.noise_seed));

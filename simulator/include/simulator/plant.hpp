@@ -85,7 +85,7 @@ struct PlantSensors {
 class Plant {
  public:
   // Builds the robot from `urdf_path`; the trunk is held fixed at plant.hold_height until `hold_until_s`
-  // (legs free), then released. hold_until_s <= 0: no hold, the robot starts standing on the ground at the
+  // (legs free), then released at the start of the first control period at or after it. hold_until_s <= 0: no hold, the robot starts standing on the ground at the
   // initial pose. Throws (UrdfError, ParamError, std::invalid_argument) at setup with the offending values.
   Plant(const std::string& urdf_path, const PlantParams& params, const TerrainParams& terrain,
         double control_rate_hz = 60.0, double hold_until_s = 0.0);
