@@ -135,8 +135,39 @@ void report_rtf(const Options& o, bool trot) {
   std::printf("%s\n", last.finite ? "" : "  NON-FINITE");
 }
 
-// Standing, sensors read on every physics step (control rate = physics rate, same step): per-foot GRF std over
-// t = 2..5 s, then a 20 N sideways push from t = 5 s and the trunk's drift speed over t = 6..9 s.
+// Standing, sensors read on every physics step (control rate = physics rate, same step). Per-foot GRF mean, std
+// and the rms change from one physics step to the next (chatter shows there) over t = 2..5 s (the sway left
+// from the start on the ground still decaying) and 6..9 s (settled); then a constant 20 N sideways push from
+// t = 9 s and the trunk's drift between its mean positions over 11..14 s and 14..17 s.
+struct GrfStats {
+  std::array<double, kLegs> sum{}, sum2{}, diff2{}, prev{};
+  double total = 0;
+  long count = 0;
+  void add(const PlantSensors& s) {
+    double tot = 0;
+    for (std::size_t l = 0; l < kLegs; ++l) {
+      const double g = s.legs[l].grf;
+      sum[l] += g;
+      sum2[l] += g * g;
+      if (count > 0) diff2[l] += (g - prev[l]) * (g - prev[l]);
+      prev[l] = g;
+      tot += g;
+    }
+    total += tot;
+    ++count;
+  }
+  void print(const char* window, double mg) const {
+    const double n = static_cast<double>(count);
+    std::printf("       t = %s s: total GRF %.2f N vs m g %.2f N (%+.3f%%)\n", window, total / n, mg,
+                100 * (total / n / mg - 1));
+    for (std::size_t l = 0; l < kLegs; ++l) {
+      const double mean = sum[l] / n;
+      std::printf("         %s GRF mean %.2f N, std %.3f N, rms change from one physics step to the next %.4f N\n",
+                  kLegNames[l], mean, std::sqrt(std::max(0.0, sum2[l] / n - mean * mean)), std::sqrt(diff2[l] / (n - 1)));
+    }
+  }
+};
+
 void report_clean(const Options& o) {
   const PlantParams base = params_with(o.substeps);
   PlantParams p = base;
@@ -145,46 +176,25 @@ void report_clean(const Options& o) {
   const double rate = 60.0 * n;
   Plant plant(o.urdf, p, terrain_param_table().defaults(), rate, 0.0);
   const auto pose = stand_pose(base);
-  std::array<double, kLegs> sum{}, sum2{}, diff2{}, prev{};
-  long count = 0;
+  GrfStats early, settled;
   double ya = 0, yb = 0, xa = 0, xb = 0;
   long na = 0, nb = 0;
-  const double m = plant.total_mass();
-  double tot_sum = 0;
-  for (long k = 0; plant.time() < 13.0 - 1e-9; ++k) {
+  while (plant.time() < 17.0 - 1e-9) {
     const PlantSensors s = plant.step(pose);
-    if (s.t > 2.0 && s.t <= 5.0) {
-      double tot = 0;
-      for (std::size_t l = 0; l < kLegs; ++l) {
-        const double g = s.legs[l].grf;
-        sum[l] += g;
-        sum2[l] += g * g;
-        if (count > 0) diff2[l] += (g - prev[l]) * (g - prev[l]);
-        prev[l] = g;
-        tot += g;
-      }
-      tot_sum += tot;
-      ++count;
-    }
-    if (std::abs(s.t - 5.0) < 0.5 / rate) plant.set_trunk_force(0, 20, 0);
-    if (s.t > 7.0 && s.t <= 10.0) { ya += s.body.y; xa += s.body.x; ++na; }
-    if (s.t > 10.0 && s.t <= 13.0) { yb += s.body.y; xb += s.body.x; ++nb; }
+    if (s.t > 2.0 && s.t <= 5.0) early.add(s);
+    if (s.t > 6.0 && s.t <= 9.0) settled.add(s);
+    if (std::abs(s.t - 9.0) < 0.5 / rate) plant.set_trunk_force(0, 20, 0);
+    if (s.t > 11.0 && s.t <= 14.0) { ya += s.body.y; xa += s.body.x; ++na; }
+    if (s.t > 14.0 && s.t <= 17.0) { yb += s.body.y; xb += s.body.x; ++nb; }
   }
-  std::printf("clean  standing, every physics step (h = %.3f ms), t = 2..5 s: total GRF %.2f N vs m g %.2f N (%.3f%%)\n",
-              1e3 * plant.physics_step(), tot_sum / static_cast<double>(count), m * base.gravity,
-              100 * (tot_sum / static_cast<double>(count) / (m * base.gravity) - 1));
-  for (int l = 0; l < kLegs; ++l) {
-    const double mean = sum[static_cast<std::size_t>(l)] / static_cast<double>(count);
-    const double var = sum2[static_cast<std::size_t>(l)] / static_cast<double>(count) - mean * mean;
-    std::printf("       %s GRF mean %.2f N, std %.3f N, rms change from one physics step to the next %.4f N\n",
-                kLegNames[static_cast<std::size_t>(l)], mean, std::sqrt(std::max(0.0, var)),
-                std::sqrt(diff2[static_cast<std::size_t>(l)] / static_cast<double>(count - 1)));
-  }
-  // Creep: the trunk's mean position over t = 7..10 s against 10..13 s, 3 s apart.
-  std::printf("creep  20 N sideways push from t = 5 s: drift between the means over 7..10 s and 10..13 s: "
-              "y %.5f m/s, x %.5f m/s\n",
+  const double mg = plant.total_mass() * base.gravity;
+  std::printf("clean  standing, sensors at every physics step (h = %.3f ms):\n", 1e3 * plant.physics_step());
+  early.print("2..5", mg);
+  settled.print("6..9", mg);
+  std::printf("creep  20 N sideways push from t = 9 s: drift between the means over 11..14 s and 14..17 s: "
+              "y %.5f m/s, x %.5f m/s (lean: y %.4f m)\n",
               (yb / static_cast<double>(nb) - ya / static_cast<double>(na)) / 3.0,
-              (xb / static_cast<double>(nb) - xa / static_cast<double>(na)) / 3.0);
+              (xb / static_cast<double>(nb) - xa / static_cast<double>(na)) / 3.0, yb / static_cast<double>(nb));
 }
 
 void report_accuracy(const Options& o) {
