@@ -217,6 +217,26 @@ TEST(Plant, TrunkHitsTheBoxAndTheGroundInsteadOfPassingThrough) {
     for (double tau : l.tau) EXPECT_EQ(tau, 0);
 }
 
+TEST(Plant, TrunkHitsTheBoxFace) {
+  // A tall box whose near face cuts 10 mm into the trunk's front corner spheres (x = 0.25 + 0.03): while held,
+  // the trunk reports contact; released, the box pushes it back (-x) instead of letting it pass.
+  const PlantParams p = defaults();
+  TerrainParams t = flat();
+  t.obstacle = true;
+  t.obstacle_distance = 0.27;
+  t.obstacle_height = 0.8;
+  t.obstacle_depth = 0.5;
+  Plant plant(kRobot, p, t, 60, 0.2);
+  const PlantSensors held = plant.step(pose(p));
+  EXPECT_TRUE(held.held);
+  EXPECT_TRUE(held.body.trunk_contact);
+  PlantSensors s{};
+  for (int k = 0; k < 60; ++k) s = plant.step(pose(p));
+  EXPECT_FALSE(s.held);
+  EXPECT_LT(s.body.x, -0.005);
+  EXPECT_TRUE(all_finite(s));
+}
+
 TEST(Plant, JointAndTorqueLimitsHoldUnderExtremeSetPoints) {
   const RobotDesc robot = load_urdf(kRobot);
   const PlantParams p = defaults();
