@@ -213,8 +213,14 @@ def draw_relative_phase(ax, run, label=True):
     ax.set_xlim(run.tel["t"][0], run.tel["t"][-1])
 
 
+def unwrapped(angle):
+    """An attitude angle made continuous for display: a robot on its back reads roll +pi and -pi in turn (the same
+    orientation); unwrapping draws it as one line near pi instead of a comb."""
+    return np.unwrap(np.angle(np.exp(1j * np.asarray(angle, float))))
+
+
 def draw_angle(ax, run, key, label=True):
-    a = np.angle(np.exp(1j * run.tel[key]))  # wrapped into (-pi, pi] as the analysis does
+    a = unwrapped(run.tel[key])
     ax.plot(run.tel["t"], a, lw=1, color="tab:blue" if key == "roll" else "tab:red", label=key if label else None)
     ax.axhline(0.5, color="0.6", ls=":", lw=0.8)
     ax.axhline(-0.5, color="0.6", ls=":", lw=0.8)
@@ -289,7 +295,7 @@ def draw_run(run):
     draw_angle(axs[1], run, "pitch")
     mark_events(axs[0], run, True)
     axs[0].legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), fontsize=7, frameon=False)
-    axs[0].set_title("Body attitude, wrapped to (-pi, pi] (grey dotted: the 0.5 rad fall limit)", fontsize=9)
+    axs[0].set_title("Body attitude, unwrapped for display (grey dotted: the 0.5 rad fall limit)", fontsize=9)
     axs[1].set_xlabel("time (s)")
     for a in axs:
         a.grid(alpha=0.3)
@@ -337,8 +343,8 @@ def draw_compare(runs, out_dir):
 
     fig, axs = plt.subplots(3, 1, figsize=(11, 7), sharex=True)
     for run in runs:
-        line, = axs[0].plot(run.tel["t"], np.angle(np.exp(1j * run.tel["roll"])), lw=1, label=run.name)
-        axs[1].plot(run.tel["t"], np.angle(np.exp(1j * run.tel["pitch"])), lw=1, color=line.get_color())
+        line, = axs[0].plot(run.tel["t"], unwrapped(run.tel["roll"]), lw=1, label=run.name)
+        axs[1].plot(run.tel["t"], unwrapped(run.tel["pitch"]), lw=1, color=line.get_color())
         axs[2].plot(run.tel["t"], run.tel["x"], lw=1.2, color=line.get_color())
         if run.drop is not None:
             for a in axs:
