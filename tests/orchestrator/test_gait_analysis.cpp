@@ -84,6 +84,37 @@ INSTANTIATE_TEST_SUITE_P(
                       NamedGait{"ds_walk", diagonal_sequence_walk(), GaitName::DiagonalSequenceWalk}),
     [](const ::testing::TestParamInfo<NamedGait>& p) { return std::string(p.param.label); });
 
+// The stability threshold against onset jitter: each stride every leg's onset moves by a uniform random amount
+// in [-a, a] cycle (std a / sqrt(3)). Below the 0.05 cycle threshold the gait converges and keeps its name; well
+// above it, it does not.
+class OnsetJitter : public ::testing::TestWithParam<double> {};
+
+TEST_P(OnsetJitter, ConvergesOnlyWhenTheSpreadIsBelowTheThreshold) {
+  const double a = GetParam();
+  SyntheticRun r;
+  r.duration_s = 40;
+  r.gait = [a](double t) {
+    SyntheticGait g = diagonal_sequence_walk();
+    const int k = static_cast<int>(std::floor((t - 4) / g.stride_s));
+    std::mt19937 rng(static_cast<unsigned>(k + 1000));
+    std::uniform_real_distribution<double> u(-a, a);
+    for (std::size_t leg = 1; leg < 4; ++leg) g.offset[leg] += u(rng);
+    return g;
+  };
+  const GaitSummary s = analyze(make_telemetry(r), kOpt);
+  const double spread = a / std::sqrt(3.0);
+  if (spread < 0.6 * kOpt.max_phase_std) {
+    EXPECT_TRUE(s.convergence.converged) << "jitter " << a;
+    EXPECT_EQ(s.gait.name, GaitName::DiagonalSequenceWalk);
+    for (const auto& rp : s.relative_phase) EXPECT_LT(rp.std, kOpt.max_phase_std);
+  } else if (spread > 1.6 * kOpt.max_phase_std) {
+    EXPECT_FALSE(s.convergence.converged) << "jitter " << a;
+    EXPECT_EQ(s.gait.name, GaitName::Irregular);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Amplitudes, OnsetJitter, ::testing::Values(0.0, 0.01, 0.03, 0.05, 0.15, 0.2));
+
 TEST(GaitAnalysis, ARegularGaitBetweenPatternsIsIrregularButReportsItsNearest) {
   const GaitSummary s = analyze_gait(gait_with_offsets(0.375, 0.5, 0.875));  // halfway trot / DS walk
   ASSERT_TRUE(s.convergence.converged);
