@@ -85,8 +85,8 @@ struct PlantSensors {
 class Plant {
  public:
   // Builds the robot from `urdf_path`; the trunk is held fixed at plant.hold_height until `hold_until_s`
-  // (legs free), then released at the start of the first control period at or after it. hold_until_s <= 0: no hold, the robot starts standing on the ground at the
-  // initial pose. Throws (UrdfError, ParamError, std::invalid_argument) at setup with the offending values.
+  // (legs free), then released at the start of the first control period at or after it. hold_until_s <= 0:
+  // no hold, the robot starts standing on the ground at the initial pose. Throws (UrdfError, ParamError, std::invalid_argument) at setup with the offending values.
   Plant(const std::string& urdf_path, const PlantParams& params, const TerrainParams& terrain,
         double control_rate_hz = 60.0, double hold_until_s = 0.0);
   ~Plant();
@@ -112,8 +112,7 @@ class Plant {
   const PlantParams& params() const;
   const TerrainParams& terrain() const;
 
-  // Trunk mass properties of the built model (tests): mass (kg) and the COM in the trunk frame (m).
-  double trunk_mass() const;
+  double trunk_mass() const;    // kg, the floating base body of the built model (with merged fixed links)
 
  private:
   struct Impl;
