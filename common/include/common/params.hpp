@@ -139,10 +139,10 @@ class ParamTable {
     return load(root[section_], path);
   }
 
-  // Applies one override, key relative to this section ("MI", not "controller.MI").
+  // Applies one override, key relative to this section ("MI", not "controller.MI"). The value is checked
+  // against its own range; relations between parameters are checked by check(), once all overrides are in.
   void set(S& s, const std::string& key, const std::string& value, const std::string& source) const {
     set_text(s, find(key, source), value, source);
-    check(s);
   }
 
   bool has(const std::string& key) const {

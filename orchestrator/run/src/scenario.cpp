@@ -138,7 +138,13 @@ Scenario Scenario::load(const std::string& path, const std::vector<std::string>&
   }
   load_sections(s, root, path);
   for (const auto& kv : overrides) apply_override(s, kv);
+  // Relations between parameters, once every override is in.
   run_param_table().check(s.run);
+  sim::plant_param_table().check(s.plant);
+  sim::terrain_param_table().check(s.terrain);
+  controller_param_table().check(s.controller);
+  joint_map_param_table().check(s.joint_map);
+  reflex_param_table().check(s.reflex);
   return s;
 }
 

@@ -1,0 +1,7 @@
+# End-to-end tests of the distributed system: they run the built executables.
+neuroloco_test(test_distributed
+  SOURCES test_distributed.cpp
+  LIBS fastrtps fastcdr)
+target_compile_definitions(test_distributed PRIVATE NEUROLOCO_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                           NEUROLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_distributed orchestrator simulator leg_controller body_reflex)

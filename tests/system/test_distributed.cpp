@@ -1,0 +1,297 @@
+// End-to-end properties of the distributed system: the lockstep DDS run equals the in-process run, each leg
+// controller subscribes only to its own leg's topics (as seen by DDS discovery), processes leave cleanly on
+// SIGTERM, a run whose processes were all SIGKILLed leaves nothing in the way of the next, and a bad scenario is
+// refused before any process starts.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
+#include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
+#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+namespace {
+
+const std::string kBin = NEUROLOCO_BIN_DIR;
+const std::string kSrc = NEUROLOCO_SOURCE_DIR;
+
+// A DDS domain of this test process's own, so parallel tests never see each other.
+int test_domain(int offset) { return 100 + static_cast<int>((getpid() * 7 + offset) % 100); }
+
+struct Proc {
+  pid_t pid = -1;
+  std::string out;  // file with its stdout and stderr
+};
+
+// Starts argv in its own process group, output to a file.
+Proc start(const std::vector<std::string>& argv, const std::string& out) {
+  Proc p;
+  p.out = out;
+  p.pid = fork();
+  if (p.pid == 0) {
+    setpgid(0, 0);
+    FILE* f = std::fopen(out.c_str(), "w");
+    dup2(fileno(f), 1);
+    dup2(fileno(f), 2);
+    std::vector<char*> a;
+    for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+    a.push_back(nullptr);
+    execv(a[0], a.data());
+    _exit(127);
+  }
+  return p;
+}
+
+// Waits up to `timeout` for p to exit; returns its waitpid status, or -1 on timeout.
+int wait_exit(const Proc& p, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    int st = 0;
+    if (waitpid(p.pid, &st, WNOHANG) == p.pid) return st;
+    std::this_thread::sleep_for(5ms);
+  }
+  return -1;
+}
+
+void kill_group(const Proc& p) {
+  kill(-p.pid, SIGKILL);
+  int st;
+  waitpid(p.pid, &st, 0);
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Runs a command to completion (up to 5 minutes); returns its exit code and output.
+int run(const std::vector<std::string>& argv, std::string* output = nullptr) {
+  const std::string out = ::testing::TempDir() + "/cmd_" + std::to_string(getpid()) + ".txt";
+  const Proc p = start(argv, out);
+  const int st = wait_exit(p, std::chrono::minutes(5));
+  if (st == -1) kill_group(p);
+  if (output) *output = slurp(out);
+  return st != -1 && WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+std::vector<std::string> orchestrator_run(const std::string& mode, const std::string& out, int domain,
+                                          std::vector<std::string> sets) {
+  std::vector<std::string> a{kBin + "/orchestrator", "run", kSrc + "/scenarios/flat.yaml", "--mode", mode, "--out", out,
+                             "--no-figures", "--domain", std::to_string(domain)};
+  for (const auto& s : sets) a.insert(a.end(), {"--set", s});
+  return a;
+}
+
+// telemetry.csv without its last column (loop_us, the one wall-clock column).
+std::vector<std::string> rows_without_loop_us(const std::string& path) {
+  std::ifstream f(path);
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(f, line);) rows.push_back(line.substr(0, line.rfind(',')));
+  return rows;
+}
+
+std::string fresh_dir(const std::string& name) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("neuroloco_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  return d.string();
+}
+
+}  // namespace
+
+// The distributed system is proven by the reference: the lockstep DDS run and the in-process run of the same
+// scenario write the same telemetry, value for value, apart from the wall-clock column.
+TEST(Distributed, LockstepDdsRunEqualsInProcessRun) {
+  const std::vector<std::string> sets{"duration=7", "hold_until=2"};
+  const std::string dds_dir = fresh_dir("dds"), inp_dir = fresh_dir("inproc");
+  std::string log;
+  ASSERT_EQ(run(orchestrator_run("dds", dds_dir, test_domain(1), sets), &log), 0) << log;
+  ASSERT_EQ(run(orchestrator_run("inprocess", inp_dir, test_domain(1), sets), &log), 0) << log;
+  const auto a = rows_without_loop_us(dds_dir + "/telemetry.csv");
+  const auto b = rows_without_loop_us(inp_dir + "/telemetry.csv");
+  ASSERT_EQ(a.size(), 7u * 60u + 1u);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "first difference at line " << i + 1;
+  // The robot did move (the comparison is not of two idle runs).
+  EXPECT_NE(a[100], a[400]);
+  for (const char* f : {"scenario.yaml", "events.csv", "summary.json"}) EXPECT_TRUE(fs::exists(dds_dir + "/" + f)) << f;
+  EXPECT_NE(slurp(dds_dir + "/events.csv").find(",drop,"), std::string::npos);
+  const std::string summary = slurp(dds_dir + "/summary.json");
+  for (const char* k : {"\"wall_s\"", "\"rtf\"", "\"startup_s\"", "\"loop_us_p50\"", "\"loop_us_p99\"",
+                        "\"late_commands\"", "\"distance_m\"", "\"max_abs_roll\"", "\"max_abs_pitch\"", "\"gamma_mean\""})
+    EXPECT_NE(summary.find(k), std::string::npos) << k;
+}
+
+// Bad scenarios are refused before any process starts, naming the key and what is allowed.
+TEST(Distributed, RefusesABadScenarioBeforeStartingAnyProcess) {
+  struct Case {
+    std::string set, expect;
+  };
+  for (const Case& c : {Case{"controller.MI=0.5", "controller.MI = 0.5 is out of range [0.02, 0.2]"},
+                        Case{"controller.Mi=0.05", "did you mean 'controller.MI'"},
+                        Case{"robot=no/such.urdf", "no such URDF"}, Case{"timing=fast", "not one of lockstep, realtime"},
+                        Case{"duration=nan", "not a finite number"}}) {
+    const std::string dir = fresh_dir("bad");
+    std::string log;
+    EXPECT_EQ(run(orchestrator_run("dds", dir, test_domain(2), {c.set}), &log), 2) << c.set << ": " << log;
+    EXPECT_NE(log.find(c.expect), std::string::npos) << c.set << ": " << log;
+    EXPECT_FALSE(fs::exists(dir)) << "a run directory (and so processes) for " << c.set;
+  }
+}
+
+// Each process leaves cleanly (exit status 0) within 2 s of SIGTERM.
+TEST(Distributed, ProcessesExitCleanlyOnSigterm) {
+  const std::string d = std::to_string(test_domain(3));
+  const std::vector<std::vector<std::string>> cmds{{kBin + "/leg_controller", "--leg", "LH", "--domain", d},
+                                                   {kBin + "/body_reflex", "--domain", d},
+                                                   {kBin + "/simulator", "--domain", d}};
+  for (const auto& cmd : cmds) {
+    const Proc p = start(cmd, ::testing::TempDir() + "/sigterm.txt");
+    std::this_thread::sleep_for(800ms);  // up and running its DDS participant
+    ASSERT_EQ(kill(p.pid, SIGTERM), 0);
+    const int st = wait_exit(p, 2000ms);
+    if (st == -1) kill_group(p);
+    ASSERT_NE(st, -1) << cmd[0] << " still running 2 s after SIGTERM";
+    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd[0] << " status " << st << ": " << slurp(p.out);
+  }
+}
+
+namespace {
+
+// Collects, through DDS discovery, every remote participant's name and the topics of its readers and writers.
+class DiscoveryWatcher : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    std::lock_guard<std::mutex> l(m_);
+    names_[prefix(info.info.m_guid.guidPrefix)] = info.info.m_participantName.to_string();
+  }
+  void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    std::lock_guard<std::mutex> l(m_);
+    readers_[prefix(info.info.guid().guidPrefix)].insert(info.info.topicName().to_string());
+  }
+  void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    std::lock_guard<std::mutex> l(m_);
+    writers_[prefix(info.info.guid().guidPrefix)].insert(info.info.topicName().to_string());
+  }
+  // Topics of the readers (or writers) of the participant called `name`.
+  std::set<std::string> topics(const std::string& name, bool readers) {
+    std::lock_guard<std::mutex> l(m_);
+    for (const auto& [p, n] : names_)
+      if (n == name) return (readers ? readers_ : writers_)[p];
+    return {};
+  }
+
+ private:
+  static std::string prefix(const eprosima::fastrtps::rtps::GuidPrefix_t& g) {
+    std::ostringstream s;
+    s << g;
+    return s.str();
+  }
+  std::mutex m_;
+  std::map<std::string, std::string> names_;
+  std::map<std::string, std::set<std::string>> readers_, writers_;
+};
+
+}  // namespace
+
+// Decoupling, from DDS discovery itself: each leg controller's readers are its own leg's sensor and reflex
+// topics and the run control, and it writes only its own command and its status.
+TEST(Distributed, EachLegSubscribesOnlyToItsOwnTopics) {
+  namespace fdds = eprosima::fastdds::dds;
+  const int domain = test_domain(4);
+  std::vector<Proc> procs;
+  for (const char* leg : {"RF", "RH", "LF", "LH"})
+    procs.push_back(start({kBin + "/leg_controller", "--leg", leg, "--domain", std::to_string(domain)},
+                          ::testing::TempDir() + "/leg_" + leg + ".txt"));
+  procs.push_back(start({kBin + "/body_reflex", "--domain", std::to_string(domain)}, ::testing::TempDir() + "/br.txt"));
+  procs.push_back(start({kBin + "/simulator", "--domain", std::to_string(domain)}, ::testing::TempDir() + "/sim.txt"));
+
+  DiscoveryWatcher watcher;
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipant* p = factory->create_participant(static_cast<fdds::DomainId_t>(domain),
+                                                           fdds::PARTICIPANT_QOS_DEFAULT, &watcher);
+  ASSERT_NE(p, nullptr);
+  const std::map<std::string, std::pair<std::set<std::string>, std::set<std::string>>> expected{
+      {"leg_RF", {{"leg/RF/sensor", "reflex/RF", "run/control"}, {"leg/RF/command", "run/status"}}},
+      {"leg_RH", {{"leg/RH/sensor", "reflex/RH", "run/control"}, {"leg/RH/command", "run/status"}}},
+      {"leg_LF", {{"leg/LF/sensor", "reflex/LF", "run/control"}, {"leg/LF/command", "run/status"}}},
+      {"leg_LH", {{"leg/LH/sensor", "reflex/LH", "run/control"}, {"leg/LH/command", "run/status"}}},
+  };
+  // Wait until discovery has reported every leg's full set of endpoints (or 15 s).
+  const auto deadline = std::chrono::steady_clock::now() + 15s;
+  bool complete = false;
+  while (!complete && std::chrono::steady_clock::now() < deadline) {
+    complete = true;
+    for (const auto& [name, e] : expected)
+      complete = complete && watcher.topics(name, true).size() >= e.first.size() &&
+                 watcher.topics(name, false).size() >= e.second.size();
+    std::this_thread::sleep_for(50ms);
+  }
+  std::this_thread::sleep_for(300ms);  // anything more would have shown up by now
+  for (const auto& [name, e] : expected) {
+    EXPECT_EQ(watcher.topics(name, true), e.first) << name << "'s readers";
+    EXPECT_EQ(watcher.topics(name, false), e.second) << name << "'s writers";
+  }
+  // The simulator and the reflex are what legs talk to; they were discovered too.
+  EXPECT_EQ(watcher.topics("body_reflex", true), (std::set<std::string>{"body/state", "run/control"}));
+  EXPECT_TRUE(watcher.topics("simulator", true).count("leg/RF/command"));
+  p->delete_contained_entities();
+  factory->delete_participant(p);
+  for (const auto& pr : procs) {
+    kill(pr.pid, SIGTERM);
+    if (wait_exit(pr, 3000ms) == -1) kill_group(pr);
+  }
+}
+
+// A run whose processes are all SIGKILLed mid-run leaves a telemetry.csv readable up to its last full row, and
+// nothing (shared memory, ports) in the way of the next run.
+TEST(Distributed, KilledRunLeavesReadableTelemetryAndNothingInTheWay) {
+  const int domain = test_domain(5);
+  const std::string dir = fresh_dir("killed");
+  const Proc orch = start(orchestrator_run("dds", dir, domain, {"duration=120", "hold_until=1"}),
+                          ::testing::TempDir() + "/killed.txt");
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  std::size_t lines = 0;
+  while (std::chrono::steady_clock::now() < deadline && lines < 200) {
+    std::this_thread::sleep_for(100ms);
+    lines = rows_without_loop_us(dir + "/telemetry.csv").size();
+  }
+  ASSERT_GE(lines, 200u) << slurp(orch.out);
+  kill_group(orch);  // the orchestrator and every process it started: one process group
+  std::this_thread::sleep_for(200ms);
+  std::ifstream f(dir + "/telemetry.csv");
+  std::string header;
+  std::getline(f, header);
+  const auto columns = std::count(header.begin(), header.end(), ',');
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(f, line);) rows.push_back(line);
+  ASSERT_GE(rows.size(), 199u);
+  for (std::size_t i = 0; i + 1 < rows.size(); ++i)
+    ASSERT_EQ(std::count(rows[i].begin(), rows[i].end(), ','), columns) << "row " << i;
+  EXPECT_EQ(rows[0].substr(0, 2), "0,");
+
+  std::string log;
+  EXPECT_EQ(run(orchestrator_run("dds", fresh_dir("after_kill"), domain, {"duration=3", "hold_until=1"}), &log), 0) << log;
+}
