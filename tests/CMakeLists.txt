@@ -24,3 +24,4 @@ neuroloco_test(test_body_reflex
   SOURCES body_reflex/test_attitude_reflex.cpp
   LIBS neuroloco_reflex)
 add_subdirectory(orchestrator)
+add_subdirectory(system)
