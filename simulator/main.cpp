@@ -193,28 +193,17 @@ class SimulatorProcess {
     return 0;
   }
 
+  // The legs' sensors first (they are on the tick's critical path), then the body state for the reflex, whose
+  // answer is only needed at the next tick.
   void publish_sensors(const sim::PlantSensors& s, std::uint32_t tick) {
-    msg::BodyState b;
-    b.run(run_);
-    b.tick(tick);
-    b.t(s.t);
-    b.phase(s.held ? msg::PHASE_HELD : msg::PHASE_RUNNING);
-    b.x(s.body.x);
-    b.y(s.body.y);
-    b.z(s.body.z);
-    b.roll(s.body.roll);
-    b.pitch(s.body.pitch);
-    b.yaw(s.body.yaw);
-    b.vx(s.body.vx);
-    for (std::size_t i = 0; i < kLegCount; ++i) b.grf()[i] = s.legs[i].grf;
-    body_->write(&b);
+    const std::uint8_t phase = s.held ? msg::PHASE_HELD : msg::PHASE_RUNNING;
     const std::int64_t stamp = monotonic_ns();
     for (std::size_t i = 0; i < kLegCount; ++i) {
       msg::LegSensor m;
       m.run(run_);
       m.tick(tick);
       m.t(s.t);
-      m.phase(b.phase());
+      m.phase(phase);
       for (std::size_t j = 0; j < 3; ++j) {
         m.q()[j] = s.legs[i].q[j];
         m.qd()[j] = s.legs[i].qd[j];
@@ -224,6 +213,20 @@ class SimulatorProcess {
       m.stamp_ns(stamp);
       sensor_[i]->write(&m);
     }
+    msg::BodyState b;
+    b.run(run_);
+    b.tick(tick);
+    b.t(s.t);
+    b.phase(phase);
+    b.x(s.body.x);
+    b.y(s.body.y);
+    b.z(s.body.z);
+    b.roll(s.body.roll);
+    b.pitch(s.body.pitch);
+    b.yaw(s.body.yaw);
+    b.vx(s.body.vx);
+    for (std::size_t i = 0; i < kLegCount; ++i) b.grf()[i] = s.legs[i].grf;
+    body_->write(&b);
   }
 
   // Takes every command waiting; the ones of this tick fill `got`, and the newest of any tick is the set point.
