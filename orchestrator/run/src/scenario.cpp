@@ -86,6 +86,18 @@ YAML::Node load_yaml_file(const std::string& path) {
   }
 }
 
+// The top-level keys of `root` over their defaults, every section at its defaults.
+Scenario with_defaults(const YAML::Node& root, const std::string& source) {
+  Scenario s;
+  s.run = run_param_table().load(top_level(root), source);
+  s.plant = sim::plant_param_table().defaults();
+  s.terrain = sim::terrain_param_table().defaults();
+  s.controller = controller_param_table().defaults();
+  s.joint_map = joint_map_param_table().defaults();
+  s.reflex = reflex_param_table().defaults();
+  return s;
+}
+
 void load_sections(Scenario& s, const YAML::Node& root, const std::string& source) {
   s.plant = sim::plant_param_table().load(root["plant"], source, s.plant);
   s.terrain = sim::terrain_param_table().load(root["terrain"], source, s.terrain);
@@ -114,13 +126,7 @@ void apply_override(Scenario& s, const std::string& kv) {
 Scenario Scenario::load(const std::string& path, const std::vector<std::string>& overrides) {
   const YAML::Node root = load_yaml_file(path);
   refuse_unknown_top_level(root, path);
-  Scenario s;
-  s.run = run_param_table().load(top_level(root), path);
-  s.plant = sim::plant_param_table().defaults();
-  s.terrain = sim::terrain_param_table().defaults();
-  s.controller = controller_param_table().defaults();
-  s.joint_map = joint_map_param_table().defaults();
-  s.reflex = reflex_param_table().defaults();
+  Scenario s = with_defaults(root, path);
   // Overrides of top-level keys may change the robot, so apply them before reading the robot's file...
   for (const auto& kv : overrides)
     if (kv.find('.') == std::string::npos || kv.find('.') > kv.find('=')) apply_override(s, kv);
@@ -156,13 +162,7 @@ Scenario Scenario::from_yaml(const std::string& text, const std::string& source)
     throw ParamError(source + ": " + e.what());
   }
   refuse_unknown_top_level(root, source);
-  Scenario s;
-  s.run = run_param_table().load(top_level(root), source);
-  s.plant = sim::plant_param_table().defaults();
-  s.terrain = sim::terrain_param_table().defaults();
-  s.controller = controller_param_table().defaults();
-  s.joint_map = joint_map_param_table().defaults();
-  s.reflex = reflex_param_table().defaults();
+  Scenario s = with_defaults(root, source);
   load_sections(s, root, source);
   return s;
 }

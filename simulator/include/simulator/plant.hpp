@@ -14,12 +14,14 @@
 #include <memory>
 #include <string>
 
+#include "common/legs.hpp"
 #include "common/params.hpp"
 
 namespace neuroloco::sim {
 
-constexpr int kLegs = 4;
-constexpr std::array<const char*, kLegs> kLegNames{"RF", "RH", "LF", "LH"};
+// Legs RF, RH, LF, LH: the project's one list (common/legs.hpp).
+constexpr int kLegs = kLegCount;
+using neuroloco::kLegNames;
 
 struct PlantParams {
   int substeps;                     // physics steps per control period (fixed-step semi-explicit Euler)
