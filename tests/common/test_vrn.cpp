@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 
 #include "common/vrn.hpp"
 
@@ -34,10 +35,11 @@ TEST(Vrn, IncreasingInY) {
   }
 }
 
-// Close to c*x*y for small inputs, with c from the network's weights (about 2.82).
+// Close to c*x*y for small inputs, with c from the network's weights (2.824).
 TEST(Vrn, SmallSignalProduct) {
   const double c = Vrn::small_signal_gain();
-  EXPECT_NEAR(c, 2.817, 0.01);
+  std::cout << "[ measured ] VRN small-signal gain c = " << c << "\n";
+  EXPECT_NEAR(c, 2.824, 0.005);
   for (double x : {-0.05, -0.02, 0.02, 0.05})
     for (double y : {-0.02, -0.01, 0.01, 0.02})
       EXPECT_NEAR(Vrn::map(x, y), c * x * y, 0.05 * std::abs(c * x * y)) << "x=" << x << " y=" << y;

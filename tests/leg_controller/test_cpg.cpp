@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <vector>
 
 #include "leg_controller/cpg.hpp"
@@ -36,6 +37,8 @@ TEST_P(CpgPeriod, FreeOscillatorPeriodMatchesMI) {
   Cpg c(with_mi(GetParam().mi));
   const auto o1 = run_o1(c, 3000);
   const double period = test::mean_period(o1, 10);
+  std::cout << "[ measured ] MI " << GetParam().mi << ": period " << period << " steps (reference "
+            << GetParam().period << ")\n";
   EXPECT_NEAR(period, GetParam().period, 0.015 * GetParam().period) << "MI " << GetParam().mi;
 }
 
