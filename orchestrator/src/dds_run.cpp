@@ -46,8 +46,9 @@ struct Recorder {
         status(node.reader(node.topic<msg::ProcessStatusPubSubType>(dds::kStatusTopic), dds::Role::kControl)),
         telemetry(node.reader(node.topic<msg::TelemetryRowPubSubType>(dds::kTelemetryTopic), dds::Role::kRecord)),
         events(node.reader(node.topic<msg::RunEventPubSubType>(dds::kEventTopic), dds::Role::kRecord)) {
+    // Telemetry is not waited on: the recorder takes it in batches every wake-up (at most 10 ms apart), so
+    // that it does not wake on every tick and take a core from the control loop.
     dds::attach_data_available(ws, status);
-    dds::attach_data_available(ws, telemetry);
     dds::attach_data_available(ws, events);
   }
 
@@ -149,7 +150,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
                   " telemetry rows arrived");
     if (Child* c = reap(children)) return fail(failed_child(*c));
     if (stop_requested()) return fail("interrupted");
-    dds::wait_for_data(rec.ws, 20ms);
+    dds::wait_for_data(rec.ws, 10ms);
   }
   out.timing.ticks = rd.rows();
   if (out.timing.wall_s <= 0) out.timing.wall_s = seconds_since(t_run);
