@@ -128,15 +128,21 @@ std::string RunDirectory::headline() const {
   return std::string(buf) + (summary_.empty() ? "" : "\n" + summary_);
 }
 
-Progress::Progress(bool enabled, double duration_s) : enabled_(enabled), duration_(duration_s), start_(wall_now()) {}
+Progress::Progress(bool enabled, double duration_s) : enabled_(enabled), duration_(duration_s) {}
 
 void Progress::show(double t_sim) {
   if (!enabled_) return;
   const double now = wall_now();
+  if (!started_) {  // the clock starts with the first tick, so start-up does not count
+    started_ = true;
+    start_ = now;
+    t0_ = t_sim;
+  }
   if (now - last_ < 0.25) return;
   last_ = now;
   const double el = now - start_;
-  std::fprintf(stderr, "\r  t = %6.2f / %.1f s simulated   %6.1fx real time ", t_sim, duration_, el > 0 ? t_sim / el : 0.0);
+  std::fprintf(stderr, "\r  t = %6.2f / %.1f s simulated   %6.1fx real time ", t_sim, duration_,
+               el > 0 ? (t_sim - t0_) / el : 0.0);
   std::fflush(stderr);
   shown_ = true;
 }

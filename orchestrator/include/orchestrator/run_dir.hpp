@@ -57,8 +57,8 @@ class Progress {
  private:
   bool enabled_;
   double duration_;
-  double start_ = 0, last_ = -1;
-  bool shown_ = false;
+  double start_ = 0, last_ = -1, t0_ = 0;
+  bool started_ = false, shown_ = false;
 };
 
 }  // namespace neuroloco
