@@ -3,7 +3,9 @@
 // telemetry.csv, events.csv, summary.json and figures/.
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -93,6 +95,21 @@ int run_command(const RunOptions& o) {
   return 0;
 }
 
+// `orchestrator report RUN_DIR...`: the figures and one-page report of runs (tools/report.py, which redoes the
+// analysis with analyze_run when it is missing or stale).
+int report_command(const std::vector<std::string>& dirs, const std::string& out) {
+  const fs::path script = fs::path(NEUROLOCO_SOURCE_DIR) / "tools" / "report.py";
+  std::vector<std::string> argv{"/usr/bin/python3", script.string(), "--analyzer", (bin_dir() / "analyze_run").string()};
+  if (!out.empty()) argv.insert(argv.end(), {"--out", out});
+  argv.insert(argv.end(), dirs.begin(), dirs.end());
+  std::vector<char*> a;
+  for (auto& s : argv) a.push_back(s.data());
+  a.push_back(nullptr);
+  execv(a[0], a.data());
+  std::cerr << "orchestrator: cannot run " << argv[0] << " " << script << ": " << std::strerror(errno) << "\n";
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -111,8 +128,15 @@ int main(int argc, char** argv) {
   run->add_option("--discovery-timeout", o.discovery_timeout, "seconds to wait for every process to be discovered")
       ->check(CLI::Range(1.0, 600.0));
   run->add_flag("!--no-figures", o.report, "do not draw the figures");
+  std::vector<std::string> report_dirs;
+  std::string report_out;
+  auto* report = app.add_subcommand("report", "draw the figures and one-page report of run directories "
+                                              "(several runs: also side by side)");
+  report->add_option("run_dirs", report_dirs, "run directories")->required()->check(CLI::ExistingDirectory);
+  report->add_option("--out", report_out, "where the side-by-side figures of several runs go (default: the first)");
   CLI11_PARSE(app, argc, argv);
   install_stop_handlers();
   if (run->parsed()) return run_command(o);
+  if (report->parsed()) return report_command(report_dirs, report_out);
   return 0;
 }

@@ -1,8 +1,22 @@
 #include "leg_controller/leg_config.hpp"
 
+#include <random>
+
 #include <yaml-cpp/yaml.h>
 
+#include "leg_controller/cpg.hpp"
+
 namespace neuroloco {
+
+std::pair<double, double> random_cpg_start(const ControllerParams& p, std::uint64_t seed, int leg) {
+  // Free-running from the default start for 300 steps reaches the limit cycle; a further 0-199 steps (about
+  // four periods at MI 0.075) drawn from the seed and the leg pick the phase.
+  std::mt19937_64 rng(seed * 4 + static_cast<std::uint64_t>(leg));
+  const int extra = std::uniform_int_distribution<int>(0, 199)(rng);
+  Cpg cpg(p);
+  for (int n = 0; n < 300 + extra; ++n) cpg.step(0, 0, 0);
+  return {cpg.o1(), cpg.o2()};
+}
 
 LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::string& source) {
   YAML::Node root;
@@ -18,9 +32,22 @@ LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::stri
   if (timing != "lockstep" && timing != "realtime")
     throw ParamError(source + ": timing = '" + timing + "' is not one of lockstep, realtime");
   c.lockstep = timing == "lockstep";
-  // The paper's start: every CPG in the same state (in phase).
-  c.initial_o1.fill(c.controller.cpg_init_o1);
-  c.initial_o2.fill(c.controller.cpg_init_o2);
+  const std::string start = root["cpg_start"] ? root["cpg_start"].as<std::string>() : "in_phase";
+  if (start != "in_phase" && start != "random")
+    throw ParamError(source + ": cpg_start = '" + start + "' is not one of in_phase, random");
+  const auto seed = root["seed"] ? root["seed"].as<std::uint64_t>() : 1;
+  for (int leg = 0; leg < kLegCount; ++leg) {
+    const auto i = static_cast<std::size_t>(leg);
+    if (start == "in_phase") {
+      // The paper's start: every CPG in the same state.
+      c.initial_o1[i] = c.controller.cpg_init_o1;
+      c.initial_o2[i] = c.controller.cpg_init_o2;
+    } else {
+      const auto [o1, o2] = random_cpg_start(c.controller, seed, leg);
+      c.initial_o1[i] = o1;
+      c.initial_o2[i] = o2;
+    }
+  }
   return c;
 }
 

@@ -2,7 +2,11 @@
 
 #include <fstream>
 
+#include <cmath>
+#include <set>
+
 #include "leg_controller/controller_params.hpp"
+#include "leg_controller/leg_config.hpp"
 
 namespace neuroloco {
 namespace {
@@ -65,6 +69,29 @@ TEST(ControllerParams, LoadsFromAFileAndRefusesBadValuesByName) {
         << e.what();
   }
   EXPECT_THROW(controller_param_table().load_file(path + ".missing"), ParamError);
+}
+
+}  // namespace
+}  // namespace neuroloco
+
+namespace neuroloco {
+namespace {
+
+// The paper's start puts every CPG in the same state; a random start puts each leg at its own phase on the
+// free cycle, the same for the same seed.
+TEST(LegConfig, CpgStartInPhaseOrRandomFromTheSeed) {
+  const LegConfig in_phase = leg_config_from_yaml("seed: 3", "test");
+  for (int i = 1; i < kLegCount; ++i) EXPECT_EQ(in_phase.initial_o1[i], in_phase.initial_o1[0]);
+  const LegConfig a = leg_config_from_yaml("seed: 3\ncpg_start: random", "test");
+  const LegConfig b = leg_config_from_yaml("seed: 3\ncpg_start: random", "test");
+  const LegConfig c = leg_config_from_yaml("seed: 4\ncpg_start: random", "test");
+  EXPECT_EQ(a.initial_o1, b.initial_o1);
+  EXPECT_NE(a.initial_o1, c.initial_o1);
+  std::set<double> distinct(a.initial_o1.begin(), a.initial_o1.end());
+  EXPECT_EQ(distinct.size(), 4u);
+  for (int i = 0; i < kLegCount; ++i)  // on the cycle: the outputs' radius is the CPG's amplitude
+    EXPECT_GT(std::hypot(a.initial_o1[i], a.initial_o2[i]), 0.6);
+  EXPECT_THROW(leg_config_from_yaml("cpg_start: sideways", "test"), ParamError);
 }
 
 }  // namespace

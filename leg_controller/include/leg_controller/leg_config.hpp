@@ -4,7 +4,9 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
+#include <utility>
 
 #include "common/legs.hpp"
 #include "leg_controller/controller_params.hpp"
@@ -18,7 +20,11 @@ struct LegConfig {
   std::array<double, kLegCount> initial_o1{}, initial_o2{};  // each leg's CPG start
 };
 
-// Throws ParamError naming `source` on a bad section.
+// A point on the free CPG's cycle, its phase drawn from `seed` and the leg (the same every time).
+std::pair<double, double> random_cpg_start(const ControllerParams& p, std::uint64_t seed, int leg);
+
+// Throws ParamError naming `source` on a bad section. Reads `controller`, `joint_map`, `timing`, `cpg_start`
+// (in_phase | random) and `seed`.
 LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::string& source);
 
 }  // namespace neuroloco

@@ -25,6 +25,8 @@ const ParamTable<RunParams>& run_param_table() {
                            "lockstep: the simulator waits for every live leg; realtime: paced by the wall clock"),
           Param<R>::choice("lost_leg_policy", &R::lost_leg_policy, {"hold", "limp"},
                            "a lost leg's servos hold the last set points, or go limp"),
+          Param<R>::choice("cpg_start", &R::cpg_start, {"in_phase", "random"},
+                           "every CPG starts in the same state, or each at a phase drawn from the seed"),
       },
       [](const R& r) {
         if (r.hold_until >= r.duration)

@@ -22,6 +22,7 @@ struct RunParams {
   int seed;
   std::string timing;           // lockstep | realtime
   std::string lost_leg_policy;  // hold | limp
+  std::string cpg_start;        // in_phase (the paper's) | random (each leg's phase from the seed)
 };
 const ParamTable<RunParams>& run_param_table();  // the top-level keys
 
