@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "common/process.hpp"
+#include "orchestrator/bench.hpp"
 #include "orchestrator/dds_run.hpp"
 #include "orchestrator/run_dir.hpp"
 #include "run/inprocess.hpp"
@@ -134,9 +135,40 @@ int main(int argc, char** argv) {
                                               "(several runs: also side by side)");
   report->add_option("run_dirs", report_dirs, "run directories")->required()->check(CLI::ExistingDirectory);
   report->add_option("--out", report_out, "where the side-by-side figures of several runs go (default: the first)");
+  auto* bench = app.add_subcommand("bench", "benchmarks of the middleware's part");
+  bench->require_subcommand(1);
+  BenchOptions b;
+  auto* latency = bench->add_subcommand(
+      "latency", "round trips of raw UDP, Fast DDS ping-pong (shared memory, UDP) and our lockstep tick, side by side");
+  latency->add_option("--samples", b.samples, "round trips per measurement")->check(CLI::Range(100, 1000000));
+  std::string echo_transport = "shm";
+  int echo_domain = 0;
+  auto* echo = app.add_subcommand("bench-echo", "(internal) the echo side of the DDS ping-pong");
+  echo->group("");
+  echo->add_option("--domain", echo_domain)->required();
+  echo->add_option("--transport", echo_transport)->check(CLI::IsMember({"shm", "udp"}));
   CLI11_PARSE(app, argc, argv);
   install_stop_handlers();
   if (run->parsed()) return run_command(o);
   if (report->parsed()) return report_command(report_dirs, report_out);
+  if (echo->parsed()) return bench_echo(echo_domain, echo_transport);
+  if (latency->parsed()) {
+    // Our tick first: a lockstep run of the flat scenario, then the floor measured the same way.
+    char tmpl[] = "/tmp/neuroloco_bench_XXXXXX";
+    const char* tmp = mkdtemp(tmpl);
+    if (!tmp) return 1;
+    RunOptions lo;
+    lo.scenario = (fs::path(NEUROLOCO_SOURCE_DIR) / "scenarios" / "flat.yaml").string();
+    lo.out = std::string(tmp) + "/loop";
+    lo.sets = {"duration=10", "timing=lockstep"};
+    lo.report = false;
+    if (run_command(lo) != 0) return 1;
+    b.self = (bin_dir() / "orchestrator").string();
+    b.domain = static_cast<int>(getpid() % 200) + 1;
+    b.loop_run_dir = lo.out;
+    const int rc = bench_latency(b);
+    fs::remove_all(tmp);
+    return rc;
+  }
   return 0;
 }

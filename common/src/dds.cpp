@@ -6,6 +6,8 @@
 
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include "common/legs.hpp"
 
@@ -79,7 +81,7 @@ fdds::DataReaderQos reader_qos(Role role) {
   return q;
 }
 
-Node::Node(const std::string& name, int domain) : name_(name) {
+Node::Node(const std::string& name, int domain, Transport transport) : name_(name) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   factory->load_profiles();  // so that an XML default profile (FASTRTPS_DEFAULT_PROFILES_FILE) applies
   fdds::DomainParticipantQos pq;
@@ -89,6 +91,13 @@ Node::Node(const std::string& name, int domain) : name_(name) {
   pq.wire_protocol().builtin.discovery_config.leaseDuration = duration(std::chrono::milliseconds(2000));
   pq.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
       duration(std::chrono::milliseconds(500));
+  if (transport != Transport::kDefault) {
+    pq.transport().use_builtin_transports = false;
+    if (transport == Transport::kShm)
+      pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    else
+      pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  }
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq);
   if (!participant_) throw std::runtime_error(name + ": cannot create a DDS participant on domain " + std::to_string(domain));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);

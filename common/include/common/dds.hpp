@@ -52,10 +52,13 @@ constexpr std::chrono::milliseconds kLivelinessAssertPeriod{50};
 fdds::DataWriterQos writer_qos(Role role);
 fdds::DataReaderQos reader_qos(Role role);
 
+// Which transports a participant uses: Fast DDS's defaults (shared memory and UDPv4), or only one of them.
+enum class Transport { kDefault, kShm, kUdp };
+
 // One DDS participant with one publisher and one subscriber; deletes every entity it made when destroyed.
 class Node {
  public:
-  Node(const std::string& name, int domain);
+  Node(const std::string& name, int domain, Transport transport = Transport::kDefault);
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;

@@ -1,0 +1,21 @@
+// Benchmarks of the middleware's part: `orchestrator bench latency` measures, in one run on this machine, the
+// floor (raw UDP loopback, Fast DDS ping-pong with the per-tick topics' QoS over shared memory and over UDP)
+// beside our lockstep tick, and prints their percentiles and ratios.
+#pragma once
+
+#include <string>
+
+namespace neuroloco {
+
+struct BenchOptions {
+  std::string self;          // this executable (the echo side runs as `self bench-echo`)
+  int domain = 0;
+  int samples = 2000;
+  std::string loop_run_dir;  // a lockstep run whose loop_us to report beside the floor ("" = none)
+};
+
+int bench_latency(const BenchOptions& o);
+// The echo side of the DDS ping-pong.
+int bench_echo(int domain, const std::string& transport);
+
+}  // namespace neuroloco

@@ -1,0 +1,191 @@
+#include "orchestrator/bench.hpp"
+
+#include <algorithm>
+#include <arpa/inet.h>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <netinet/in.h>
+#include <sstream>
+#include <stdexcept>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+#include "common/dds.hpp"
+#include "common/process.hpp"
+#include "orchestrator/children.hpp"
+
+namespace neuroloco {
+
+using namespace std::chrono_literals;
+
+namespace {
+
+struct Stats {
+  double p50 = NAN, p90 = NAN, p99 = NAN, max = NAN;
+  std::size_t n = 0;
+};
+
+Stats stats_of(std::vector<double> v) {
+  Stats s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  auto at = [&](double p) { return v[std::min(v.size() - 1, static_cast<std::size_t>(p / 100.0 * static_cast<double>(v.size())))]; };
+  s.p50 = at(50);
+  s.p90 = at(90);
+  s.p99 = at(99);
+  s.max = v.back();
+  return s;
+}
+
+double us_since(std::int64_t t0) { return static_cast<double>(monotonic_ns() - t0) / 1e3; }
+
+// Raw UDP round trips on loopback: a forked echo process and this one, small datagrams, blocking sockets.
+std::vector<double> udp_round_trips(int samples) {
+  const int server = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;
+  if (server < 0 || ::bind(server, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0)
+    throw std::runtime_error("bench: cannot bind a UDP socket on 127.0.0.1");
+  socklen_t len = sizeof addr;
+  ::getsockname(server, reinterpret_cast<sockaddr*>(&addr), &len);
+  const pid_t echo = ::fork();
+  if (echo == 0) {
+    char buf[256];
+    for (int i = 0; i < samples + 10; ++i) {
+      sockaddr_in from{};
+      socklen_t fl = sizeof from;
+      const ssize_t n = ::recvfrom(server, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &fl);
+      if (n <= 0) break;
+      ::sendto(server, buf, static_cast<std::size_t>(n), 0, reinterpret_cast<sockaddr*>(&from), fl);
+    }
+    ::_exit(0);
+  }
+  const int client = ::socket(AF_INET, SOCK_DGRAM, 0);
+  timeval tv{1, 0};
+  ::setsockopt(client, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  char msg[96] = {0};  // about the size of a LegSensor sample
+  std::vector<double> rtt;
+  for (int i = 0; i < samples + 10; ++i) {
+    const std::int64_t t0 = monotonic_ns();
+    ::sendto(client, msg, sizeof msg, 0, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+    char buf[256];
+    if (::recv(client, buf, sizeof buf, 0) <= 0) break;
+    if (i >= 10) rtt.push_back(us_since(t0));  // the first few warm up
+  }
+  ::close(client);
+  ::kill(echo, SIGKILL);
+  ::waitpid(echo, nullptr, 0);
+  ::close(server);
+  return rtt;
+}
+
+const char* transport_name(dds::Transport t) { return t == dds::Transport::kShm ? "shm" : "udp"; }
+
+// Fast DDS round trips with the QoS of the per-tick topics (reliable, keep last 8) between this process and an
+// echo process (`orchestrator bench-echo`), over one transport.
+std::vector<double> dds_round_trips(const std::string& self, int domain, dds::Transport transport, int samples) {
+  Child echo = spawn("bench_echo", {self, "bench-echo", "--domain", std::to_string(domain), "--transport", transport_name(transport)},
+                     "/dev/null");
+  std::vector<Child> children{echo};
+  std::vector<double> rtt;
+  {
+    dds::Node node("bench_ping", domain, transport);
+    auto* w = node.writer(node.topic<msg::LegSensorPubSubType>("bench/ping"), dds::Role::kTick);
+    auto* r = node.reader(node.topic<msg::LegSensorPubSubType>("bench/pong"), dds::Role::kTick);
+    dds::fdds::WaitSet ws;
+    dds::attach_data_available(ws, r);
+    const auto deadline = std::chrono::steady_clock::now() + 20s;
+    while ((dds::matched_readers(w) == 0 || dds::matched_writers(r) == 0) && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(10ms);
+    if (dds::matched_readers(w) == 0 || dds::matched_writers(r) == 0) {
+      stop_all(children, 1.0);
+      throw std::runtime_error(std::string("bench: the DDS echo process was not discovered over ") + transport_name(transport));
+    }
+    std::this_thread::sleep_for(200ms);
+    msg::LegSensor m;
+    for (int i = 0; i < samples + 20 && !stop_requested(); ++i) {
+      m.tick(static_cast<std::uint32_t>(i));
+      const std::int64_t t0 = monotonic_ns();
+      w->write(&m);
+      bool got = false;
+      while (!got && us_since(t0) < 1e6) {
+        dds::wait_for_data(ws, 100ms);
+        msg::LegSensor back;
+        while (dds::take_one(r, back)) got = got || back.tick() == static_cast<std::uint32_t>(i);
+      }
+      if (got && i >= 20) rtt.push_back(us_since(t0));
+    }
+    m.tick(0xFFFFFFFFu);  // tells the echo to leave
+    w->write(&m);
+    std::this_thread::sleep_for(100ms);
+  }
+  stop_all(children, 2.0);
+  return rtt;
+}
+
+std::string row(const char* name, const Stats& s) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "  %-34s %8.1f %8.1f %8.1f %9.1f   (%zu samples)\n", name, s.p50, s.p90, s.p99, s.max, s.n);
+  return buf;
+}
+
+}  // namespace
+
+int bench_echo(int domain, const std::string& transport) {
+  dds::Node node("bench_echo", domain, transport == "shm" ? dds::Transport::kShm : dds::Transport::kUdp);
+  auto* w = node.writer(node.topic<msg::LegSensorPubSubType>("bench/pong"), dds::Role::kTick);
+  auto* r = node.reader(node.topic<msg::LegSensorPubSubType>("bench/ping"), dds::Role::kTick);
+  dds::fdds::WaitSet ws;
+  dds::attach_data_available(ws, r);
+  while (!stop_requested()) {
+    dds::wait_for_data(ws, 100ms);
+    msg::LegSensor m;
+    while (dds::take_one(r, m)) {
+      if (m.tick() == 0xFFFFFFFFu) return 0;
+      w->write(&m);
+    }
+  }
+  return 0;
+}
+
+int bench_latency(const BenchOptions& o) {
+  std::printf("latency on this machine (round trips, microseconds; %d samples each)\n", o.samples);
+  std::printf("  %-34s %8s %8s %8s %9s\n", "", "p50", "p90", "p99", "max");
+  const Stats udp = stats_of(udp_round_trips(o.samples));
+  std::printf("%s", row("raw UDP, loopback", udp).c_str());
+  std::fflush(stdout);
+  const Stats shm = stats_of(dds_round_trips(o.self, o.domain, dds::Transport::kShm, o.samples));
+  std::printf("%s", row("Fast DDS ping-pong, shared memory", shm).c_str());
+  std::fflush(stdout);
+  const Stats dudp = stats_of(dds_round_trips(o.self, o.domain, dds::Transport::kUdp, o.samples));
+  std::printf("%s", row("Fast DDS ping-pong, UDPv4", dudp).c_str());
+  std::fflush(stdout);
+  Stats loop;
+  if (!o.loop_run_dir.empty()) {
+    // loop_us of a lockstep run made by the caller: column 'loop_us' of its telemetry, the running ticks.
+    std::ifstream f(o.loop_run_dir + "/telemetry.csv");
+    std::string header, line;
+    std::getline(f, header);
+    std::vector<double> v;
+    while (std::getline(f, line)) {
+      const auto comma = line.rfind(',');
+      if (comma != std::string::npos) v.push_back(std::strtod(line.c_str() + comma + 1, nullptr));
+    }
+    loop = stats_of(v);
+    std::printf("%s", row("our lockstep tick (loop_us)", loop).c_str());
+  }
+  std::printf("ratios of the medians: ping-pong shm / raw UDP %.2f, ping-pong udp / raw UDP %.2f", shm.p50 / udp.p50,
+              dudp.p50 / udp.p50);
+  if (loop.n) std::printf(", loop / ping-pong shm %.2f", loop.p50 / shm.p50);
+  std::printf("\n");
+  return 0;
+}
+
+}  // namespace neuroloco
