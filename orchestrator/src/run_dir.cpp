@@ -58,8 +58,6 @@ void RunDirectory::add_row(const TelemetryRecord& r) {
   line_.clear();
   append_csv_row(line_, r);
   telemetry_.write_raw(line_);
-  if (rows_ == 0) x0_ = r.x;
-  x_end_ = r.x;
   ++rows_;
   if (mode_ == "dds") loop_us_.push_back(r.loop_us);
 }
@@ -112,10 +110,10 @@ void RunDirectory::finish(const RunOutcome& o) {
 }
 
 void RunDirectory::draw_figures(const std::string& bin_dir) const {
-  (void)bin_dir;
   const fs::path script = fs::path(NEUROLOCO_SOURCE_DIR) / "tools" / "report.py";
   if (!fs::exists(script)) return;
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + dir_ + "' > '" + dir_ + "/figures/report.log' 2>&1";
+  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' --analyzer '" + bin_dir + "/analyze_run' '" + dir_ +
+                          "' > '" + dir_ + "/figures/report.log' 2>&1";
   if (std::system(cmd.c_str()) != 0)
     std::cerr << "orchestrator: drawing the figures failed; see " << dir_ << "/figures/report.log\n";
 }

@@ -41,8 +41,6 @@ class RunDirectory {
   std::string line_;
   long rows_ = 0;
   std::vector<double> loop_us_;
-  double x0_ = 0, x_end_ = 0;
-  double max_roll_ = 0, max_pitch_ = 0;
   std::string summary_;
   double wall_s_ = 0, rtf_ = 0;
 };
