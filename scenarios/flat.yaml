@@ -17,14 +17,15 @@ terrain:
   obstacle:
     enabled: false
 controller:
-  MI: 0.08
+  MI: 0.084
   d: 0              # d = 1 moved the foot FORWARD while it was lowest (measured foot path): walks backwards
-  grf_norm: 211.6   # F = 1 at 3/4 of the weight: lower values (stronger feedback) fell more (2-6/6 vs 0/6)
+  grf_norm: 113     # N: F about 0.6 at a quarter of the weight; the learned gain then sits at 0.16-0.24
+                    # (211 N: 0.04-0.11, below M = 0.08: the learner pulled the gain down)
 reflex:
   enabled: true
-  pitch_gain: 1.6       # /rad; 20 saturated N2 at 0.05 rad: a bang-bang loop that rang and tipped the robot
-  roll_gain: 0.33       # /rad
+  pitch_gain: 0.79      # /rad; 20 saturated N2 at 0.05 rad: a bang-bang loop that rang and tipped the robot
+  roll_gain: 1.9        # /rad
   pitch_rate_gain: 0    # the derivative term alone (0.5 s/rad) made a standing, motionless robot fall
   roll_rate_gain: 0
   hip2_weight: 0
-  knee_weight: 0.57
+  knee_weight: 0.25

@@ -16,7 +16,18 @@ terrain:
     distance: 1.5
     depth: 0.6
     width: 2.0
+plant:
+  noise:
+    grf: 2.0        # as scenarios/flat.yaml (docs/tuning.md)
 controller:
-  MI: 0.075
+  MI: 0.084
+  d: 0
+  grf_norm: 113
 reflex:
   enabled: true
+  pitch_gain: 0.79
+  roll_gain: 1.9
+  pitch_rate_gain: 0
+  roll_rate_gain: 0
+  hip2_weight: 0
+  knee_weight: 0.25
