@@ -65,7 +65,7 @@ class ReflexProcess {
   void take_control() {
     msg::RunControl c;
     while (dds::take_one(control_, c)) {
-      if (c.command() == msg::CONTROL_START && c.run() != run_) {
+      if (c.command() == msg::CONTROL_START && run_ == 0) {  // only while idle
         try {
           const YAML::Node root = YAML::Load(c.scenario());
           const ReflexParams p = reflex_param_table().load(root["reflex"], "run/control");

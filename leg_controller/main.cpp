@@ -54,7 +54,7 @@ class LegProcess {
       take_control();
       take_reflexes();
       take_sensors();
-      while (!pending_.empty() && answer(pending_.begin()->second)) pending_.erase(pending_.begin());
+      if (pending_ && answer(*pending_)) pending_.reset();
     }
     publish_status(msg::STATUS_STOPPED, "");
     return failed_ ? 1 : 0;
@@ -66,13 +66,14 @@ class LegProcess {
   void take_control() {
     msg::RunControl c;
     while (dds::take_one(control_, c)) {
-      if (c.command() == msg::CONTROL_START && c.run() != run_) {
+      // A START is taken only while idle: a process that is running a run never joins another one.
+      if (c.command() == msg::CONTROL_START && run_ == 0) {
         try {
           const LegConfig cfg = leg_config_from_yaml(c.scenario(), "run/control");
           circuit_ = std::make_unique<LegCircuit>(cfg.controller, cfg.joint_map, cfg.initial_o1[leg_], cfg.initial_o2[leg_]);
           lockstep_ = cfg.lockstep;
           run_ = c.run();
-          pending_.clear();
+          pending_.reset();
           reflexes_.clear();
           publish_status(msg::STATUS_RUNNING, "");
         } catch (const std::exception& e) {
@@ -95,13 +96,19 @@ class LegProcess {
     }
   }
 
+  // Only the newest sensor sample is answered: in lockstep the simulator waits for the current tick alone
+  // (older ones were skipped while this leg was lost or not yet started), in realtime the newest one matters.
+  // A sample of a tick already answered is the simulator asking again: the same command is sent again, the
+  // circuit does not step twice.
   void take_sensors() {
     msg::LegSensor s;
     while (dds::take_one(sensor_, s)) {
       if (s.run() != run_ || !circuit_) continue;
-      const std::int64_t received = monotonic_ns();
-      if (!lockstep_) pending_.clear();  // realtime: only the newest sensor sample matters
-      pending_[s.tick()] = {s, received};
+      if (answered_ && s.tick() <= last_command_.tick()) {
+        if (s.tick() == last_command_.tick()) command_->write(&last_command_);
+        continue;
+      }
+      if (!pending_ || s.tick() > pending_->sensor.tick()) pending_ = Pending{s, monotonic_ns()};
     }
   }
 
@@ -118,13 +125,15 @@ class LegProcess {
     const msg::ReflexCommand* reflex = nullptr;
     if (tick > 0) {
       auto it = reflexes_.find(tick - 1);
+      const bool newer_held = !reflexes_.empty() && reflexes_.rbegin()->first >= tick;
       if (it != reflexes_.end()) {
         reflex = &it->second;
-      } else if (lockstep_ && dds::alive_writers(reflex_) > 0) {
-        return false;
+      } else if (lockstep_ && dds::alive_writers(reflex_) > 0 && !newer_held) {
+        return false;  // the reflex of tick - 1 is on its way
       } else if (!lockstep_ && !reflexes_.empty()) {
         reflex = &reflexes_.rbegin()->second;
       }
+      // Otherwise it will not come (the reflex is lost, or this leg joined after it was sent): go on without.
     }
     LegInput in;
     for (std::size_t j = 0; j < 3; ++j) in.q[j] = p.sensor.q()[j];
@@ -154,6 +163,8 @@ class LegProcess {
     c.recv_ns(p.received_ns);
     c.send_ns(monotonic_ns());
     command_->write(&c);
+    last_command_ = c;
+    answered_ = true;
     return true;
   }
 
@@ -173,7 +184,9 @@ class LegProcess {
   bool finished_ = false;
   bool failed_ = false;
   std::unique_ptr<LegCircuit> circuit_;
-  std::map<std::uint32_t, Pending> pending_;
+  std::optional<Pending> pending_;
+  msg::LegCommand last_command_;
+  bool answered_ = false;
   std::map<std::uint32_t, msg::ReflexCommand> reflexes_;
 };
 

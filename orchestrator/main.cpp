@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include "common/process.hpp"
@@ -33,6 +35,29 @@ std::string utc_stamp() {
 
 // The folder of the running executable (the other processes are its siblings in build/bin).
 fs::path bin_dir() { return fs::read_symlink("/proc/self/exe").parent_path(); }
+
+// Claims a DDS domain for this run: an exclusive lock on /tmp/neuroloco-domain-<d>.lock, held until the
+// process ends, so that two runs on one machine never share a domain. A given domain is waited for; otherwise the
+// first free one of 1..99 from a start derived from the process id (tests use 100..199).
+int claim_domain(int requested) {
+  auto try_lock = [](int d, bool wait) {
+    const std::string path = "/tmp/neuroloco-domain-" + std::to_string(d) + ".lock";
+    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0) return false;
+    if (::flock(fd, wait ? LOCK_EX : LOCK_EX | LOCK_NB) == 0) return true;  // fd stays open: the lock is held
+    ::close(fd);
+    return false;
+  };
+  if (requested >= 0) {
+    try_lock(requested, true);
+    return requested;
+  }
+  for (int k = 0; k < 99; ++k) {
+    const int d = 1 + static_cast<int>((getpid() + k) % 99);
+    if (try_lock(d, false)) return d;
+  }
+  throw std::runtime_error("no free DDS domain among 1..99 (see /tmp/neuroloco-domain-*.lock)");
+}
 
 struct RunOptions {
   std::string scenario;
@@ -76,7 +101,7 @@ int run_command(const RunOptions& o) {
     } else {
       DdsRunOptions d;
       d.bin_dir = bin_dir().string();
-      d.domain = o.domain >= 0 ? o.domain : static_cast<int>(getpid() % 200) + 1;
+      d.domain = claim_domain(o.domain);
       d.discovery_timeout_s = o.discovery_timeout;
       outcome = run_dds(s, d, rd, progress);
     }
@@ -164,7 +189,7 @@ int main(int argc, char** argv) {
     lo.report = false;
     if (run_command(lo) != 0) return 1;
     b.self = (bin_dir() / "orchestrator").string();
-    b.domain = static_cast<int>(getpid() % 200) + 1;
+    b.domain = claim_domain(-1);
     b.loop_run_dir = lo.out;
     const int rc = bench_latency(b);
     fs::remove_all(tmp);

@@ -29,6 +29,8 @@ using Clock = std::chrono::steady_clock;
 
 // Processes whose RUNNING status the simulator waits for before tick 0.
 const std::vector<std::string> kPeers{"leg_RF", "leg_RH", "leg_LF", "leg_LH", "body_reflex"};
+// Lockstep: how long a live leg may leave a tick unanswered before it is sent that tick's sensors again.
+constexpr auto kResendAfter = std::chrono::milliseconds(50);
 
 class SimulatorProcess {
  public:
@@ -60,10 +62,13 @@ class SimulatorProcess {
       dds::wait_for_data(control_ws_, 50ms);
       msg::RunControl c;
       while (dds::take_one(control_, c)) {
-        if (c.command() == msg::CONTROL_START && c.run() != run_) {
+        if (c.command() == msg::CONTROL_START && run_ == 0) {
           run_ = c.run();
           const int rc = run_scenario(c.scenario());
-          if (rc != 0) return rc;
+          if (rc != 0 || stop_requested()) {
+            status_.publish(msg::STATUS_STOPPED, run_, rc != 0 ? "failed" : "interrupted");
+            return rc;
+          }
         } else if (c.command() == msg::CONTROL_STOP && c.run() == run_ && run_ != 0) {
           status_.publish(msg::STATUS_STOPPED, run_);
           return 0;
@@ -135,7 +140,7 @@ class SimulatorProcess {
     sim::PlantSensors sensors = plant->sensors();
     for (std::size_t i = 0; i < kLegCount; ++i)
       for (std::size_t j = 0; j < 3; ++j) set[i].q[j] = sensors.legs[i].q[j];  // hold the initial pose
-    long late = 0, missed = 0;
+    long late = 0, missed = 0, resends = 0;
     bool dropped = false;
     const long ticks = s.ticks();
     const auto t_start = Clock::now();
@@ -150,13 +155,23 @@ class SimulatorProcess {
       publish_sensors(sensors, tick);
       const auto t_pub = Clock::now();
 
-      // Collect the commands of tick n.
+      // Collect the commands of tick n. In lockstep a live leg that has not answered within kResendAfter is sent
+      // its sensors again (a leg that has just joined, or a sample lost); it answers a repeat without stepping.
       std::array<bool, kLegCount> got{};
+      std::array<Clock::time_point, kLegCount> sent;
+      sent.fill(t_pub);
       auto t_all = t_pub;
       const auto deadline = lockstep ? Clock::time_point::max() : next_tick + period;
       while (true) {
         take_commands(tick, got, set, reports);
         update_liveliness(sensors.t, alive, *plant, limp);
+        if (lockstep)
+          for (std::size_t i = 0; i < kLegCount; ++i)
+            if (alive[i] && !got[i] && Clock::now() - sent[i] > kResendAfter) {
+              sensor_[i]->write(&last_sensor_[i]);
+              sent[i] = Clock::now();
+              ++resends;
+            }
         bool all = true;
         for (std::size_t i = 0; i < kLegCount; ++i) all = all && (got[i] || !alive[i]);
         if (all) {
@@ -182,13 +197,15 @@ class SimulatorProcess {
       sensors = plant->step(set);
       if (!lockstep) {
         next_tick += period;
-        if (Clock::now() > next_tick + period) ++missed;  // this tick overran the next one
+        if (Clock::now() > next_tick) ++missed;  // this tick ran into the next one's period
         std::this_thread::sleep_until(next_tick);
       }
     }
+    if (stop_requested()) return 0;  // interrupted: the caller reports STOPPED, not FINISHED
     const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
     std::ostringstream detail;
-    detail << "wall_s: " << wall << "\nlate_commands: " << late << "\noverruns: " << missed << "\n";
+    detail << "wall_s: " << wall << "\nlate_commands: " << late << "\noverruns: " << missed
+           << "\nsensor_resends: " << resends << "\n";
     status_.publish(msg::STATUS_FINISHED, run_, detail.str());
     return 0;
   }
@@ -212,6 +229,7 @@ class SimulatorProcess {
       m.contact(s.legs[i].contact);
       m.stamp_ns(stamp);
       sensor_[i]->write(&m);
+      last_sensor_[i] = m;
     }
     msg::BodyState b;
     b.run(run_);
@@ -264,6 +282,7 @@ class SimulatorProcess {
   std::array<dds::fdds::DataReader*, kLegCount> command_{};
   dds::fdds::WaitSet control_ws_, commands_ws_;
   std::uint64_t run_ = 0;
+  std::array<msg::LegSensor, kLegCount> last_sensor_{};  // this tick's samples, for a resend
 };
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "common/dds.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 #include <unistd.h>
@@ -28,6 +29,10 @@ eprosima::fastrtps::Duration_t duration(std::chrono::milliseconds ms) {
 
 template <class Qos>
 void apply(Qos& q, Role role) {
+  // No data-sharing: Fast DDS turns it on by itself for bounded unkeyed types between processes of one host,
+  // but a SIGKILLed process leaves its pools in /dev/shm (fastdds shm clean does not remove them), and it was
+  // measured slower than plain shared memory for messages this small.
+  q.data_sharing().off();
   switch (role) {
     case Role::kTick:
     case Role::kTickLive:
@@ -102,7 +107,11 @@ Node::Node(const std::string& name, int domain, Transport transport) : name_(nam
   if (!participant_) throw std::runtime_error(name + ": cannot create a DDS participant on domain " + std::to_string(domain));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  if (!publisher_ || !subscriber_) throw std::runtime_error(name + ": cannot create a DDS publisher or subscriber");
+  if (!publisher_ || !subscriber_) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw std::runtime_error(name + ": cannot create a DDS publisher or subscriber");
+  }
 }
 
 Node::~Node() {
@@ -135,9 +144,9 @@ fdds::DataReader* Node::reader(fdds::Topic* topic, Role role) {
 
 bool wait_for_data(fdds::WaitSet& ws, std::chrono::milliseconds timeout) {
   fdds::ConditionSeq active;
-  const auto to = eprosima::fastrtps::Duration_t(static_cast<int32_t>(timeout.count() / 1000),
-                                                 static_cast<uint32_t>((timeout.count() % 1000) * 1000000));
-  return ws.wait(active, to) == ReturnCode_t::RETCODE_OK && !active.empty();
+  // A negative timeout (a deadline already past) would wrap to seconds in Duration_t: wait not at all.
+  return ws.wait(active, duration(std::max(timeout, std::chrono::milliseconds(0)))) == ReturnCode_t::RETCODE_OK &&
+         !active.empty();
 }
 
 void attach_data_available(fdds::WaitSet& ws, fdds::DataReader* reader) {

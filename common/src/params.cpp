@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <charconv>
 #include <cstdio>
 
 namespace neuroloco {
@@ -85,13 +86,14 @@ std::string closest_key(const std::string& key, const std::vector<std::string>& 
 }
 
 std::string format_number(double v) {
-  // The shortest text that reads back as the same double, so resolved files round-trip exactly.
-  char buf[40];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
+  // The shortest text that reads back as exactly `v` (std::to_chars), with a mantissa dot before any exponent
+  // ("2.0e+06", not "2e+06") so that YAML 1.1 readers take it for a number too.
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, r.ptr);
+  const auto e = s.find('e');
+  if (e != std::string::npos && s.find('.') == std::string::npos) s.insert(e, ".0");
+  return s;
 }
 
 }  // namespace neuroloco

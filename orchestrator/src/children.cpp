@@ -4,6 +4,8 @@
 #include <csignal>
 #include <cstring>
 #include <fcntl.h>
+#include <linux/close_range.h>
+#include <sys/prctl.h>
 #include <fstream>
 #include <stdexcept>
 #include <sys/wait.h>
@@ -18,19 +20,25 @@ Child spawn(const std::string& name, const std::vector<std::string>& argv, const
   args.push_back(nullptr);
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot write " + log + ": " + std::strerror(errno));
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fd);
     throw std::runtime_error("cannot start " + name + ": " + std::strerror(errno));
   }
   if (pid == 0) {
+    // Only async-signal-safe calls from here to exec (the parent has DDS threads).
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // an orphaned process would join the next run on this domain
+    if (::getppid() != parent) ::_exit(126);
     ::dup2(fd, STDOUT_FILENO);
     ::dup2(fd, STDERR_FILENO);
+    ::close_range(3, ~0U, 0);  // none of the parent's files, sockets or locks
     // Background jobs of non-interactive shells start with SIGINT ignored; children must see it.
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
+    ::signal(SIGINT, SIG_DFL);
+    ::signal(SIGTERM, SIG_DFL);
     ::execv(args[0], args.data());
-    std::fprintf(stderr, "cannot execute %s: %s\n", args[0], std::strerror(errno));
+    static const char msg[] = "cannot execute the process\n";
+    (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);
     ::_exit(127);
   }
   ::close(fd);

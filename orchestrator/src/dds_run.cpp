@@ -24,6 +24,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// Wall time without a telemetry row after which a running run counts as stalled.
+constexpr double kStallTimeout_s = 30.0;
+
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 std::uint64_t fresh_run_id() {
@@ -65,17 +68,23 @@ std::string failed_child(const Child& c) {
   return c.name + " " + describe_exit(c) + "; the end of its log (" + c.log + "):\n" + log_tail(c, 8);
 }
 
+// Stops the children however run_dds leaves (a no-op for those already reaped).
+struct ChildrenGuard {
+  std::vector<Child>& children;
+  ~ChildrenGuard() { stop_all(children, 2.0); }
+};
+
 }  // namespace
 
 RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, Progress& progress) {
   RunOutcome out;
   const auto t0 = Clock::now();
-  Recorder rec(o.domain);
 
   const fs::path logs = fs::path(rd.dir()) / "logs";
   fs::create_directories(logs);
   const std::string domain = std::to_string(o.domain);
   std::vector<Child> children;
+  ChildrenGuard guard{children};
   auto start = [&](const std::string& name, const std::string& exe, std::vector<std::string> extra) {
     std::vector<std::string> argv{(fs::path(o.bin_dir) / exe).string(), "--domain", domain};
     argv.insert(argv.end(), extra.begin(), extra.end());
@@ -93,6 +102,15 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   } catch (const std::exception& e) {
     return fail(e.what());
   }
+  // The recorder's participant comes after the children, so that they inherit none of its sockets.
+  Recorder rec(o.domain);
+  // Statuses count only from this run's own children (not from another run's processes on the domain).
+  std::map<std::string, int> pid_of;
+  for (const auto& c : children) pid_of[c.name] = static_cast<int>(c.pid);
+  auto ours = [&](const msg::ProcessStatus& st) {
+    const auto it = pid_of.find(st.name());
+    return it != pid_of.end() && it->second == st.pid();
+  };
 
   // Discovery: every process reports READY once it has matched the peers it talks to.
   std::map<std::string, bool> ready;
@@ -100,7 +118,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   while (true) {
     msg::ProcessStatus st;
     while (dds::take_one(rec.status, st))
-      if (ready.count(st.name()) && st.state() >= msg::STATUS_READY) ready[st.name()] = true;
+      if (ours(st) && st.state() >= msg::STATUS_READY) ready[st.name()] = true;
     std::string missing;
     for (const auto& [name, ok] : ready)
       if (!ok) missing += (missing.empty() ? "" : ", ") + name;
@@ -120,11 +138,17 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   const auto t_run = Clock::now();
   const long ticks = s.ticks();
   bool finished = false;
-  Clock::time_point finished_at;
+  Clock::time_point finished_at, last_row = Clock::now();
+  long next_tick = 0;
   while (true) {
     msg::TelemetryRow row;
     while (dds::take_one(rec.telemetry, row)) {
       if (row.run() != run) continue;
+      if (static_cast<long>(row.tick()) != next_tick)
+        return fail("telemetry row of tick " + std::to_string(row.tick()) + " where tick " +
+                    std::to_string(next_tick) + " was due (is another simulator on domain " + domain + "?)");
+      ++next_tick;
+      last_row = Clock::now();
       rd.add_row(from_msg(row));
       progress.show(row.t());
     }
@@ -133,7 +157,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
       if (ev.run() == run) rd.add_event(ev.t(), ev.kind(), ev.detail());
     msg::ProcessStatus st;
     while (dds::take_one(rec.status, st)) {
-      if (st.run() != run && st.run() != 0) continue;
+      if (!ours(st) || (st.run() != run && st.run() != 0)) continue;
       if (st.state() == msg::STATUS_FAILED) return fail(st.name() + " failed: " + st.detail());
       if (st.name() == "simulator" && st.state() == msg::STATUS_FINISHED && st.run() == run) {
         finished = true;
@@ -142,8 +166,12 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
         out.timing.wall_s = d["wall_s"].as<double>();
         out.late_commands = d["late_commands"].as<long>();
         out.overruns = d["overruns"].as<long>();
+        out.resends = d["sensor_resends"].as<long>();
       }
     }
+    if (!finished && seconds_since(last_row) > kStallTimeout_s)
+      return fail("no telemetry for " + std::to_string(static_cast<int>(kStallTimeout_s)) + " s after tick " +
+                  std::to_string(next_tick - 1) + ": the run is stalled (logs in " + logs.string() + ")");
     if (finished && rd.rows() >= ticks) break;
     if (finished && seconds_since(finished_at) > 5.0)
       return fail("the simulator finished but only " + std::to_string(rd.rows()) + " of " + std::to_string(ticks) +

@@ -85,6 +85,7 @@ void RunDirectory::finish(const RunOutcome& o) {
   timing.set("loop_us_max", loop_us_.empty() ? std::nan("") : *std::max_element(loop_us_.begin(), loop_us_.end()));
   timing.set("late_commands", o.late_commands);
   timing.set("overruns", o.overruns);
+  timing.set("sensor_resends", o.resends);
   Json root = Json::object();
   Json run = Json::object();
   run.set("name", scenario_.run.name);

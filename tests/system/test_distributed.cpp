@@ -4,6 +4,7 @@
 // refused before any process starts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -294,4 +295,52 @@ TEST(Distributed, KilledRunLeavesReadableTelemetryAndNothingInTheWay) {
 
   std::string log;
   EXPECT_EQ(run(orchestrator_run("dds", fresh_dir("after_kill"), domain, {"duration=3", "hold_until=1"}), &log), 0) << log;
+}
+
+namespace {
+
+// The pid of the child of `parent` whose command line contains `needle` (from /proc), or -1.
+pid_t child_with(pid_t parent, const std::string& needle) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string stat = slurp(e.path() / "stat");
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 2));
+    std::string state;
+    long ppid = 0;
+    rest >> state >> ppid;
+    if (ppid != parent) continue;
+    std::string cmd = slurp(e.path() / "cmdline");
+    std::replace(cmd.begin(), cmd.end(), '\0', ' ');
+    if (cmd.find(needle) != std::string::npos) return static_cast<pid_t>(std::stol(name));
+  }
+  return -1;
+}
+
+}  // namespace
+
+// A leg that stops answering for longer than its liveliness lease is lost and the lockstep run goes on without
+// it; when it answers again it rejoins (it is sent the current tick again) and the run completes.
+TEST(Distributed, PausedLegIsLostThenRejoinsAndTheRunCompletes) {
+  const std::string dir = fresh_dir("paused");
+  const Proc orch = start(orchestrator_run("dds", dir, test_domain(6), {"duration=40", "hold_until=1"}),
+                          ::testing::TempDir() + "/paused.txt");
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (std::chrono::steady_clock::now() < deadline && rows_without_loop_us(dir + "/telemetry.csv").size() < 300)
+    std::this_thread::sleep_for(50ms);
+  const pid_t leg = child_with(orch.pid, "--leg RF");
+  ASSERT_GT(leg, 0) << slurp(orch.out);
+  kill(leg, SIGSTOP);
+  std::this_thread::sleep_for(700ms);  // longer than the 200 ms lease
+  kill(leg, SIGCONT);
+  const int st = wait_exit(orch, std::chrono::seconds(120));
+  if (st == -1) kill_group(orch);
+  ASSERT_NE(st, -1) << "the run hung after the leg came back";
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << slurp(orch.out);
+  const std::string events = slurp(dir + "/events.csv");
+  EXPECT_NE(events.find(",leg_lost,RF"), std::string::npos) << events;
+  EXPECT_NE(events.find(",leg_rejoined,RF"), std::string::npos) << events;
+  EXPECT_EQ(rows_without_loop_us(dir + "/telemetry.csv").size(), 40u * 60u + 1u);
 }

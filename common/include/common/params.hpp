@@ -110,6 +110,15 @@ class ParamTable {
   // Loads from the YAML node of this section (a map, or null for all defaults) on top of `base`.
   // `source` names the file in messages.
   S load(const YAML::Node& node, const std::string& source, S base) const {
+    base = load_unchecked(node, source, base);
+    check(base);
+    return base;
+  }
+  S load(const YAML::Node& node, const std::string& source) const { return load(node, source, defaults()); }
+
+  // As load(), with each value checked against its own range but the relations between parameters left for a
+  // later check() (for layered files and overrides, where a later layer may mend what an earlier one broke).
+  S load_unchecked(const YAML::Node& node, const std::string& source, S base) const {
     if (node && !node.IsNull() && !node.IsMap())
       throw ParamError(source + ": '" + section_ + "' must be a map of parameters");
     if (node && node.IsMap()) {
@@ -121,10 +130,8 @@ class ParamTable {
         set_text(base, p, e.node.Scalar(), source);
       }
     }
-    check(base);
     return base;
   }
-  S load(const YAML::Node& node, const std::string& source) const { return load(node, source, defaults()); }
 
   // Loads this section from a YAML file (the section is a top-level key; missing means all defaults).
   S load_file(const std::string& path) const {

@@ -16,7 +16,8 @@ struct RunOutcome {
   std::string failure;       // why not, for the user
   RunTiming timing;          // start-up and the ticks' wall time
   long late_commands = 0;    // realtime: leg commands that missed their tick
-  long overruns = 0;         // realtime: ticks that overran the next one
+  long overruns = 0;         // realtime: ticks that ran into the next one's period
+  long resends = 0;          // lockstep: sensor samples sent again to a leg that had not answered
 };
 
 class RunDirectory {

@@ -88,10 +88,11 @@ YAML::Node load_yaml_file(const std::string& path) {
   }
 }
 
-// The top-level keys of `root` over their defaults, every section at its defaults.
+// The top-level keys of `root` over their defaults, every section at its defaults. Relations between
+// parameters are checked once everything is in.
 Scenario with_defaults(const YAML::Node& root, const std::string& source) {
   Scenario s;
-  s.run = run_param_table().load(top_level(root), source);
+  s.run = run_param_table().load_unchecked(top_level(root), source, run_param_table().defaults());
   s.plant = sim::plant_param_table().defaults();
   s.terrain = sim::terrain_param_table().defaults();
   s.controller = controller_param_table().defaults();
@@ -101,11 +102,26 @@ Scenario with_defaults(const YAML::Node& root, const std::string& source) {
 }
 
 void load_sections(Scenario& s, const YAML::Node& root, const std::string& source) {
-  s.plant = sim::plant_param_table().load(root["plant"], source, s.plant);
-  s.terrain = sim::terrain_param_table().load(root["terrain"], source, s.terrain);
-  s.controller = controller_param_table().load(root["controller"], source, s.controller);
-  s.joint_map = joint_map_param_table().load(root["joint_map"], source, s.joint_map);
-  s.reflex = reflex_param_table().load(root["reflex"], source, s.reflex);
+  s.plant = sim::plant_param_table().load_unchecked(root["plant"], source, s.plant);
+  s.terrain = sim::terrain_param_table().load_unchecked(root["terrain"], source, s.terrain);
+  s.controller = controller_param_table().load_unchecked(root["controller"], source, s.controller);
+  s.joint_map = joint_map_param_table().load_unchecked(root["joint_map"], source, s.joint_map);
+  s.reflex = reflex_param_table().load_unchecked(root["reflex"], source, s.reflex);
+}
+
+// Relations between parameters, once every layer is in.
+void check_all(const Scenario& s) {
+  run_param_table().check(s.run);
+  sim::plant_param_table().check(s.plant);
+  sim::terrain_param_table().check(s.terrain);
+  controller_param_table().check(s.controller);
+  joint_map_param_table().check(s.joint_map);
+  reflex_param_table().check(s.reflex);
+}
+
+bool is_top_level(const std::string& kv) {
+  const auto dot = kv.find('.'), eq = kv.find('=');
+  return dot == std::string::npos || dot > eq;
 }
 
 void apply_override(Scenario& s, const std::string& kv) {
@@ -131,7 +147,7 @@ Scenario Scenario::load(const std::string& path, const std::vector<std::string>&
   Scenario s = with_defaults(root, path);
   // Overrides of top-level keys may change the robot, so apply them before reading the robot's file...
   for (const auto& kv : overrides)
-    if (kv.find('.') == std::string::npos || kv.find('.') > kv.find('=')) apply_override(s, kv);
+    if (is_top_level(kv)) apply_override(s, kv);
   s.run.robot = resolve_robot(s.run.robot, path);
   // ...whose parameters sit under the scenario's, which sit under the --set overrides.
   const fs::path robot_params = fs::path(s.run.robot).replace_extension(".yaml");
@@ -141,18 +157,13 @@ Scenario Scenario::load(const std::string& path, const std::vector<std::string>&
       if (kv.first.as<std::string>() != "plant" && kv.first.as<std::string>() != "joint_map")
         throw ParamError(robot_params.string() + ": a robot's parameter file holds only plant and joint_map, not '" +
                          kv.first.as<std::string>() + "'");
-    s.plant = sim::plant_param_table().load(r["plant"], robot_params.string(), s.plant);
-    s.joint_map = joint_map_param_table().load(r["joint_map"], robot_params.string(), s.joint_map);
+    s.plant = sim::plant_param_table().load_unchecked(r["plant"], robot_params.string(), s.plant);
+    s.joint_map = joint_map_param_table().load_unchecked(r["joint_map"], robot_params.string(), s.joint_map);
   }
   load_sections(s, root, path);
-  for (const auto& kv : overrides) apply_override(s, kv);
-  // Relations between parameters, once every override is in.
-  run_param_table().check(s.run);
-  sim::plant_param_table().check(s.plant);
-  sim::terrain_param_table().check(s.terrain);
-  controller_param_table().check(s.controller);
-  joint_map_param_table().check(s.joint_map);
-  reflex_param_table().check(s.reflex);
+  for (const auto& kv : overrides)  // the section overrides (the top-level ones are in, the robot resolved)
+    if (!is_top_level(kv)) apply_override(s, kv);
+  check_all(s);
   return s;
 }
 
@@ -166,6 +177,7 @@ Scenario Scenario::from_yaml(const std::string& text, const std::string& source)
   refuse_unknown_top_level(root, source);
   Scenario s = with_defaults(root, source);
   load_sections(s, root, source);
+  check_all(s);
   return s;
 }
 

@@ -64,7 +64,7 @@ void append_csv_row(std::string& out, const TelemetryRecord& r) {
   out += '\n';
 }
 
-CsvFile::CsvFile(const std::string& path, const std::string& header) : path_(path), f_(std::fopen(path.c_str(), "w")) {
+CsvFile::CsvFile(const std::string& path, const std::string& header) : path_(path), f_(std::fopen(path.c_str(), "we")) {
   if (!f_) throw std::runtime_error("cannot write " + path);
   write_line(header);
 }
