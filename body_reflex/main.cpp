@@ -51,7 +51,7 @@ class ReflexProcess {
       while (dds::take_one(body_, b))
         if (b.run() == run_ && reflex_net_) answer(b);
     }
-    status_.publish(msg::STATUS_STOPPED, run_);
+    if (!failed_) status_.publish(msg::STATUS_STOPPED, run_);  // a FAILED status stays the last word
     return failed_ ? 1 : 0;
   }
 

@@ -56,7 +56,7 @@ class LegProcess {
       take_sensors();
       if (pending_ && answer(*pending_)) pending_.reset();
     }
-    publish_status(msg::STATUS_STOPPED, "");
+    if (!failed_) publish_status(msg::STATUS_STOPPED, "");  // a FAILED status stays the last word
     return failed_ ? 1 : 0;
   }
 

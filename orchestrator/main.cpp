@@ -113,6 +113,10 @@ int run_command(const RunOptions& o) {
       std::cerr << "orchestrator: the run did not complete: " << outcome.failure << "\n";
       return 1;
     }
+    if (!rd.analysis_error().empty()) {
+      std::cerr << "orchestrator: the analysis of " << dir << " failed: " << rd.analysis_error() << "\n";
+      return 1;
+    }
     std::cout << rd.headline() << "\n";
   } catch (const std::exception& e) {
     std::cerr << "orchestrator: " << e.what() << "\n";

@@ -205,7 +205,7 @@ class SimulatorProcess {
     const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
     std::ostringstream detail;
     detail << "wall_s: " << wall << "\nlate_commands: " << late << "\noverruns: " << missed
-           << "\nsensor_resends: " << resends << "\n";
+           << "\nsensor_resends: " << resends << "\nreflex_missed: " << reflex_missed_ << "\n";
     status_.publish(msg::STATUS_FINISHED, run_, detail.str());
     return 0;
   }
@@ -254,7 +254,10 @@ class SimulatorProcess {
       msg::LegCommand c;
       while (dds::take_one(command_[i], c)) {
         if (c.run() != run_ || c.tick() > tick) continue;
-        if (c.tick() == tick) got[i] = true;
+        if (c.tick() == tick && !got[i]) {
+          got[i] = true;
+          if (tick > 0 && c.reflex_tick() != static_cast<std::int32_t>(tick) - 1) ++reflex_missed_;
+        }
         for (std::size_t j = 0; j < 3; ++j) set[i].q[j] = c.q_cmd()[j];
         reports[i] = {c.gamma1(), c.o1(), c.o2(), c.fe(), {c.q_cmd()[0], c.q_cmd()[1], c.q_cmd()[2]}, c.rfx_hip2(), c.rfx_knee()};
       }
@@ -283,6 +286,7 @@ class SimulatorProcess {
   dds::fdds::WaitSet control_ws_, commands_ws_;
   std::uint64_t run_ = 0;
   std::array<msg::LegSensor, kLegCount> last_sensor_{};  // this tick's samples, for a resend
+  long reflex_missed_ = 0;  // commands computed without the reflex of the previous tick
 };
 
 }  // namespace

@@ -167,6 +167,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
         out.late_commands = d["late_commands"].as<long>();
         out.overruns = d["overruns"].as<long>();
         out.resends = d["sensor_resends"].as<long>();
+        out.reflex_missed = d["reflex_missed"].as<long>();
       }
     }
     if (!finished && seconds_since(last_row) > kStallTimeout_s)

@@ -86,6 +86,7 @@ void RunDirectory::finish(const RunOutcome& o) {
   timing.set("late_commands", o.late_commands);
   timing.set("overruns", o.overruns);
   timing.set("sensor_resends", o.resends);
+  timing.set("reflex_missed", o.reflex_missed);
   Json root = Json::object();
   Json run = Json::object();
   run.set("name", scenario_.run.name);
@@ -105,7 +106,7 @@ void RunDirectory::finish(const RunOutcome& o) {
       analysis::write_stance_csv(stance, g);
     }
   } catch (const std::exception& e) {
-    std::cerr << "orchestrator: analysis of " << dir_ << " failed: " << e.what() << "\n";
+    analysis_error_ = e.what();
   }
   std::ofstream(fs::path(dir_) / "summary.json") << text << "\n";
 }

@@ -108,7 +108,7 @@ TEST(LegCircuit, CpgEntrainsToAPeriodicGroundLoad) {
   }
 }
 
-// The reflex command enters the hip2 and knee motor neurons (Eq. 3) one step later.
+// The reflex command enters the hip2 and knee motor neurons (Eq. 3) in the same step (they are its layer).
 TEST(LegCircuit, ReflexShiftsHip2AndKneeMotorNeurons) {
   LegCircuit plain(kP, kMap), reflexed(kP, kMap);
   LegInput in;

@@ -18,6 +18,7 @@ struct RunOutcome {
   long late_commands = 0;    // realtime: leg commands that missed their tick
   long overruns = 0;         // realtime: ticks that ran into the next one's period
   long resends = 0;          // lockstep: sensor samples sent again to a leg that had not answered
+  long reflex_missed = 0;    // leg commands computed without the previous tick's reflex
 };
 
 class RunDirectory {
@@ -32,6 +33,7 @@ class RunDirectory {
   void draw_figures(const std::string& bin_dir) const;
   std::string headline() const;
   const std::string& dir() const { return dir_; }
+  const std::string& analysis_error() const { return analysis_error_; }  // "" when the analysis succeeded
   long rows() const { return rows_; }
 
  private:
@@ -42,7 +44,7 @@ class RunDirectory {
   std::string line_;
   long rows_ = 0;
   std::vector<double> loop_us_;
-  std::string summary_;
+  std::string summary_, analysis_error_;
   double wall_s_ = 0, rtf_ = 0;
 };
 
