@@ -12,20 +12,20 @@ timing: lockstep
 lost_leg_policy: hold
 plant:
   noise:
-    grf: 2.0        # N, seeded (plant.noise.seed): a real load sensor's noise; breaks the mirror symmetry
+    grf: 0.72       # N, seeded (plant.noise.seed): a real load sensor's noise (from the random search)
 terrain:
   obstacle:
     enabled: false
 controller:
-  MI: 0.084
+  MI: 0.107         # 1.0 s stride
   d: 0              # d = 1 moved the foot FORWARD while it was lowest (measured foot path): walks backwards
-  grf_norm: 113     # N: F about 0.6 at a quarter of the weight; the learned gain then sits at 0.16-0.24
+  grf_norm: 139     # N: F about 0.5 at a quarter of the weight; the learned gain then sits at 0.11-0.21
                     # (211 N: 0.04-0.11, below M = 0.08: the learner pulled the gain down)
 reflex:
   enabled: true
-  pitch_gain: 0.79      # /rad; 20 saturated N2 at 0.05 rad: a bang-bang loop that rang and tipped the robot
-  roll_gain: 1.9        # /rad
+  pitch_gain: 1.53      # /rad; 20 saturated N2 at 0.05 rad: a bang-bang loop that rang and tipped the robot
+  roll_gain: 2.95       # /rad; it breaks the left-right lock (LF 0.5); without it LF stayed at 0.86-0.98
   pitch_rate_gain: 0    # the derivative term alone (0.5 s/rad) made a standing, motionless robot fall
   roll_rate_gain: 0
   hip2_weight: 0
-  knee_weight: 0.25
+  knee_weight: 0.6

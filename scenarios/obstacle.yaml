@@ -18,16 +18,16 @@ terrain:
     width: 2.0
 plant:
   noise:
-    grf: 2.0        # as scenarios/flat.yaml (docs/tuning.md)
+    grf: 0.72       # as scenarios/flat.yaml (docs/tuning.md)
 controller:
-  MI: 0.084
+  MI: 0.107
   d: 0
-  grf_norm: 113
+  grf_norm: 139
 reflex:
   enabled: true
-  pitch_gain: 0.79
-  roll_gain: 1.9
+  pitch_gain: 1.53
+  roll_gain: 2.95
   pitch_rate_gain: 0
   roll_rate_gain: 0
   hip2_weight: 0
-  knee_weight: 0.25
+  knee_weight: 0.6
