@@ -23,6 +23,8 @@ const ParamTable<ReflexParams>& reflex_param_table() {
           {"grf_norm", &R::grf_norm, 138.3, 1.0, 2000.0, "N", "GRF scale of N3 (half the robot's weight)"},
           {"hip2_weight", &R::hip2_weight, 0.3, -5.0, 5.0, "1", "N4 output weight into hip2 (> 0: downhill leg back)"},
           {"knee_weight", &R::knee_weight, 0.5, -5.0, 5.0, "1", "N5 output weight into the knee (> 0: downhill leg extends)"},
+          {"output_retention", &R::output_retention, 0.0, 0.0, 0.9999, "1",
+           "N4/N5 leaky integration y = r y + (1-r) w g (the lab's reflex: 0.999); 0 = linear"},
       }};
   return table;
 }
@@ -36,8 +38,9 @@ ReflexCommand LegReflex::step(double roll, double pitch, double grf) {
   // output neuron, so they are one layer with it (no extra step). A positive gate means this leg's corner is
   // low and the leg is loaded: extend it (hip2 back, knee extended).
   gate_.step(n2_, n3_);
-  out_.hip2 = -p_.hip2_weight * gate_.output();
-  out_.knee = -p_.knee_weight * gate_.output();
+  const double r = p_.output_retention;
+  out_.hip2 = r * out_.hip2 + (1.0 - r) * (-p_.hip2_weight * gate_.output());
+  out_.knee = r * out_.knee + (1.0 - r) * (-p_.knee_weight * gate_.output());
   // Input layer, from the sensors of step n and N1 of step n-1.
   const double u = roll_sign_ * p_.roll_gain * roll + pitch_sign_ * p_.pitch_gain * pitch;
   n2_ = std::tanh(u + n1_);

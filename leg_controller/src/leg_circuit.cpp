@@ -78,7 +78,7 @@ LegOutput LegCircuit::step(const LegInput& in) {
 
   LegOutput out;
   out.mn = mn_.outputs();
-  out.q_cmd = map_to_joints(map_, out.mn);
+  out.q_cmd = map_to_joints(map_, out.mn, mn_.knee_cpg());
   out.o1 = cpg_.o1();
   out.o2 = cpg_.o2();
   out.pcpg1 = pcpg_.out1();

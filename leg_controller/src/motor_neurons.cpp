@@ -9,12 +9,13 @@ void MotorNeurons::step(double vrn_hip2, double vrn_knee, double reflex_hip2, do
   o_[kHip1] = std::tanh(bias_[kHip1]);
   o_[kHip2] = std::tanh(vrn_hip2 + reflex_hip2 + bias_[kHip2]);
   o_[kKnee] = std::tanh(vrn_knee + reflex_knee + bias_[kKnee]);
+  knee_cpg_ = std::tanh(vrn_knee + bias_[kKnee]);
 }
 
-std::array<double, 3> map_to_joints(const JointMap& m, const std::array<double, 3>& mn) {
+std::array<double, 3> map_to_joints(const JointMap& m, const std::array<double, 3>& mn, double knee_cpg) {
   return {m.hip1_offset + m.hip1_gain * mn[kHip1],  //
           m.hip2_offset + m.hip2_gain * mn[kHip2],
-          m.knee_offset + m.knee_gain * std::max(mn[kKnee], m.knee_floor)};
+          m.knee_offset + m.knee_gain * (std::max(knee_cpg, m.knee_floor) + mn[kKnee] - knee_cpg)};
 }
 
 }  // namespace neuroloco

@@ -99,6 +99,20 @@ TEST(AttitudeReflex, DerivativeTermLeadsAndFades) {
   EXPECT_NEAR(m[RF].knee, h[RF].knee, 1e-6);
 }
 
+// With leaky output neurons the command rises more slowly to the same settled value.
+TEST(AttitudeReflex, LeakyOutputsSettleSlowerOnTheSameValue) {
+  ReflexParams leaky = kP;
+  leaky.output_retention = 0.9;
+  AttitudeReflex fast(kP, kDt), slow(leaky, kDt);
+  const std::array<double, 4> grf{70, 70, 70, 70};
+  std::array<ReflexCommand, 4> f{}, s{};
+  for (int n = 0; n < 10; ++n) f = fast.step({0.05, 0, grf}), s = slow.step({0.05, 0, grf});
+  EXPECT_LT(f[RF].knee, s[RF].knee);  // both extend (negative); the leaky one has not got there yet
+  EXPECT_LT(s[RF].knee, 0.0);
+  for (int n = 0; n < 300; ++n) f = fast.step({0.05, 0, grf}), s = slow.step({0.05, 0, grf});
+  EXPECT_NEAR(s[RF].knee, f[RF].knee, 1e-9);
+}
+
 TEST(AttitudeReflex, LevelBodyGivesNoCommand) {
   for (const auto& c : settle(0, 0)) {
     EXPECT_NEAR(c.knee, 0.0, 1e-12);

@@ -164,9 +164,35 @@ TEST(LegCircuit, RefusesInvalidParameters) {
 TEST(JointMap, KneeFloorFlattensTheStancePart) {
   JointMap m = kMap;
   m.knee_floor = 0.0;
-  EXPECT_EQ(map_to_joints(m, {0, 0, -0.7})[kKnee], map_to_joints(m, {0, 0, -0.1})[kKnee]);
-  EXPECT_LT(map_to_joints(m, {0, 0, 0.0})[kKnee], map_to_joints(m, {0, 0, 0.5})[kKnee]);
-  EXPECT_EQ(map_to_joints(kMap, {0.1, 0.2, 0.3}), (std::array<double, 3>{0.1, -0.2, 0.8}));
+  // No reflex (knee_cpg = mn_knee): outputs below the floor give one set point.
+  EXPECT_EQ(map_to_joints(m, {0, 0, -0.7}, -0.7)[kKnee], map_to_joints(m, {0, 0, -0.1}, -0.1)[kKnee]);
+  EXPECT_LT(map_to_joints(m, {0, 0, 0.0}, 0.0)[kKnee], map_to_joints(m, {0, 0, 0.5}, 0.5)[kKnee]);
+  EXPECT_EQ(map_to_joints(kMap, {0.1, 0.2, 0.3}, 0.3), (std::array<double, 3>{0.1, -0.2, 0.8}));
+}
+
+// Under the floor (stance) a reflex still moves the knee: its share of the neuron's output comes on top of the
+// floored CPG part, so an extension command (negative) extends a leg in stance.
+TEST(JointMap, ReflexActsBelowTheKneeFloor) {
+  JointMap m = kMap;
+  m.knee_floor = 0.0;
+  const double stance = map_to_joints(m, {0, 0, -0.5}, -0.5)[kKnee];
+  const double extended = map_to_joints(m, {0, 0, -0.7}, -0.5)[kKnee];  // the reflex lowered the neuron by 0.2
+  const double flexed = map_to_joints(m, {0, 0, -0.3}, -0.5)[kKnee];
+  EXPECT_NEAR(extended, stance - 0.2 * m.knee_gain, 1e-12);
+  EXPECT_NEAR(flexed, stance + 0.2 * m.knee_gain, 1e-12);
+
+  // Through the whole circuit: a leg with a floor, held in stance, extends under an extension reflex.
+  JointMap floored = kMap;
+  floored.knee_floor = 0.5;  // above the knee neuron's range: the CPG part is always floored
+  LegCircuit plain(kP, floored), reflexed(kP, floored);
+  LegInput in;
+  in.reflex_knee = -0.3;
+  for (int n = 0; n < 60; ++n) {
+    const double a = plain.step({}).q_cmd[kKnee], b = reflexed.step(in).q_cmd[kKnee];
+    if (n > 2) {
+      EXPECT_LT(b, a - 0.05) << "step " << n;
+    }
+  }
 }
 
 }  // namespace

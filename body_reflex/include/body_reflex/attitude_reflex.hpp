@@ -5,7 +5,8 @@
 //   N2: attitude signal + N1, tanh
 //   N3: the leg's own ground force, tanh
 //   VRN: N2 gated by N3 (approximately their product), so a leg in swing (N3 = 0) does not respond
-//   N4 -> hip2 motor neuron, N5 -> knee motor neuron: linear
+//   N4 -> hip2 motor neuron, N5 -> knee motor neuron: linear (optionally leaky integrators, as the lab's
+//   vestibular reflex had)
 // The body_reflex process runs the four networks from the body attitude and the four feet's forces.
 #pragma once
 
@@ -27,6 +28,7 @@ struct ReflexParams {
   double grf_norm;          // N
   double hip2_weight;       // N4 = -hip2_weight * VRN: > 0 moves a downhill leg's hip2 back (extension)
   double knee_weight;       // N5 = -knee_weight * VRN: > 0 extends a downhill leg's knee
+  double output_retention;  // N4, N5 as leaky integrators: y = r y + (1 - r) w g (0: plain linear)
 };
 
 const ParamTable<ReflexParams>& reflex_param_table();  // section "reflex"

@@ -19,13 +19,18 @@ class MotorNeurons {
 
   const std::array<double, 3>& outputs() const { return o_; }
   double knee() const { return o_[kKnee]; }
+  // What the knee neuron would output from the CPG path alone, tanh(vrn_knee + B3): the knee floor applies to it.
+  double knee_cpg() const { return knee_cpg_; }
 
  private:
   std::array<double, 3> bias_;
   std::array<double, 3> o_{};
+  double knee_cpg_ = 0;
 };
 
-// Joint set points (rad) from motor neuron outputs; see JointMap.
-std::array<double, 3> map_to_joints(const JointMap& m, const std::array<double, 3>& mn);
+// Joint set points (rad) from motor neuron outputs; see JointMap. The knee floor flattens the CPG's part of the
+// knee neuron's output (`knee_cpg`), and the reflex's part (mn_knee - knee_cpg) comes on top, so that a reflex
+// can extend a leg in stance too: knee = offset + gain (max(knee_cpg, floor) + mn_knee - knee_cpg).
+std::array<double, 3> map_to_joints(const JointMap& m, const std::array<double, 3>& mn, double knee_cpg);
 
 }  // namespace neuroloco
