@@ -75,6 +75,8 @@ const ParamTable<JointMap>& joint_map_param_table() {
           {"knee_gain", &J::knee_gain, 1.0, -3.0, 3.0, "rad", "knee set point per unit motor neuron output"},
           {"knee_floor", &J::knee_floor, -1.0, -1.0, 1.0, "1",
            "knee neuron outputs below this map to the same set point (flat stance); -1 = off"},
+          {"reflex_below_floor", &J::reflex_below_floor, 0, 0, 1, "bool",
+           "the floor flattens the knee's CPG part only, so a reflex can extend a leg in stance"},
       }};
   return table;
 }

@@ -15,7 +15,8 @@ void MotorNeurons::step(double vrn_hip2, double vrn_knee, double reflex_hip2, do
 std::array<double, 3> map_to_joints(const JointMap& m, const std::array<double, 3>& mn, double knee_cpg) {
   return {m.hip1_offset + m.hip1_gain * mn[kHip1],  //
           m.hip2_offset + m.hip2_gain * mn[kHip2],
-          m.knee_offset + m.knee_gain * (std::max(knee_cpg, m.knee_floor) + mn[kKnee] - knee_cpg)};
+          m.reflex_below_floor ? m.knee_offset + m.knee_gain * (std::max(knee_cpg, m.knee_floor) + mn[kKnee] - knee_cpg)
+                               : m.knee_offset + m.knee_gain * std::max(mn[kKnee], m.knee_floor)};
 }
 
 }  // namespace neuroloco

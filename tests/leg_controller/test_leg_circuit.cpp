@@ -175,6 +175,7 @@ TEST(JointMap, KneeFloorFlattensTheStancePart) {
 TEST(JointMap, ReflexActsBelowTheKneeFloor) {
   JointMap m = kMap;
   m.knee_floor = 0.0;
+  m.reflex_below_floor = true;
   const double stance = map_to_joints(m, {0, 0, -0.5}, -0.5)[kKnee];
   const double extended = map_to_joints(m, {0, 0, -0.7}, -0.5)[kKnee];  // the reflex lowered the neuron by 0.2
   const double flexed = map_to_joints(m, {0, 0, -0.3}, -0.5)[kKnee];
@@ -183,6 +184,7 @@ TEST(JointMap, ReflexActsBelowTheKneeFloor) {
 
   // Through the whole circuit: a leg with a floor, held in stance, extends under an extension reflex.
   JointMap floored = kMap;
+  floored.reflex_below_floor = true;
   floored.knee_floor = 0.5;  // above the knee neuron's range: the CPG part is always floored
   LegCircuit plain(kP, floored), reflexed(kP, floored);
   LegInput in;
@@ -193,6 +195,10 @@ TEST(JointMap, ReflexActsBelowTheKneeFloor) {
       EXPECT_LT(b, a - 0.05) << "step " << n;
     }
   }
+  // The plain floor clips the reflex's extension away in stance.
+  floored.reflex_below_floor = false;
+  LegCircuit plain2(kP, floored), reflexed2(kP, floored);
+  for (int n = 0; n < 60; ++n) EXPECT_EQ(plain2.step({}).q_cmd[kKnee], reflexed2.step(in).q_cmd[kKnee]);
 }
 
 }  // namespace

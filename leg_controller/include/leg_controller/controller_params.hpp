@@ -39,12 +39,14 @@ struct ControllerParams {
 };
 
 // Maps each motor neuron output mn in [-1, 1] to a joint set point (rad, the paper's joint signs:
-// hip1 + elevates, hip2 + forward, knee + flexion). The knee may have a floor: q = offset + gain *
-// max(mn, floor), so that the part of the cycle below the floor is a flat stance (floor -1 = off).
+// hip1 + elevates, hip2 + forward, knee + flexion). The knee may have a floor, so that the part of the cycle
+// below it is a flat stance (floor -1 = off): q = offset + gain max(mn, floor); or, with
+// reflex_below_floor, the floor applies to the knee neuron's CPG part only and the reflex's part comes on top.
 struct JointMap {
   double hip1_offset, hip1_gain;
   double hip2_offset, hip2_gain;
   double knee_offset, knee_gain, knee_floor;
+  bool reflex_below_floor;
 };
 
 const ParamTable<ControllerParams>& controller_param_table();  // section "controller"

@@ -28,9 +28,10 @@ class MotorNeurons {
   double knee_cpg_ = 0;
 };
 
-// Joint set points (rad) from motor neuron outputs; see JointMap. The knee floor flattens the CPG's part of the
-// knee neuron's output (`knee_cpg`), and the reflex's part (mn_knee - knee_cpg) comes on top, so that a reflex
-// can extend a leg in stance too: knee = offset + gain (max(knee_cpg, floor) + mn_knee - knee_cpg).
+// Joint set points (rad) from motor neuron outputs; see JointMap. knee = offset + gain max(mn_knee, floor); with
+// reflex_below_floor the floor flattens the CPG's part of the knee neuron's output (`knee_cpg`) and the reflex's
+// part (mn_knee - knee_cpg) comes on top, so that a reflex can extend a leg in stance too:
+// knee = offset + gain (max(knee_cpg, floor) + mn_knee - knee_cpg).
 std::array<double, 3> map_to_joints(const JointMap& m, const std::array<double, 3>& mn, double knee_cpg);
 
 }  // namespace neuroloco
