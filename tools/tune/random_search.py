@@ -33,6 +33,7 @@ def main():
                          "ranges whose key starts with '_' are drawn but not passed to the run")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--seeds", type=int, default=1, help="run every sample with seeds 1..N (seed and noise seed)")
     a = ap.parse_args()
     rng = random.Random(a.seed)
     ranges = []
@@ -57,21 +58,28 @@ def main():
     scen = os.path.join(sweep.ROOT, a.scenario)
     os.makedirs(a.out, exist_ok=True)
 
-    def job(s):
-        i, vals = s
-        sets = list(a.set) + ["%s=%s" % kv for kv in vals.items() if not kv[0].startswith("_")]
-        return sweep.run_one(scen, os.path.join(a.out, "r%04d" % i), sets, True)
+    def rdir(i, sd):
+        return os.path.join(a.out, "r%04d" % i) + ("" if a.seeds == 1 else "_s%d" % sd)
 
+    def job(s):
+        i, vals, sd = s
+        sets = list(a.set) + ["%s=%s" % kv for kv in vals.items() if not kv[0].startswith("_")]
+        if a.seeds > 1:
+            sets += ["seed=%d" % sd, "plant.noise.seed=%d" % sd]
+        return sweep.run_one(scen, rdir(i, sd), sets, True)
+
+    jobs = [(i, vals, sd) for i, vals in samples for sd in range(1, a.seeds + 1)]
     with ThreadPoolExecutor(max_workers=min(2, a.jobs)) as ex:
-        list(ex.map(job, samples))
+        list(ex.map(job, jobs))
     rows = []
-    for i, vals in samples:
-        f = sweep.figures(os.path.join(a.out, "r%04d" % i))
-        f.update(sweep.extra_figures(os.path.join(a.out, "r%04d" % i)))
+    for i, vals, sd in jobs:
+        f = sweep.figures(rdir(i, sd))
+        f.update(sweep.extra_figures(rdir(i, sd)))
         f.update({"p:" + k: v for k, v in vals.items()})
         f["id"] = i
+        f["seed"] = sd
         rows.append(f)
-    keys = ["id"] + sorted({k for r in rows for k in r if k != "id"})
+    keys = ["id", "seed"] + sorted({k for r in rows for k in r if k not in ("id", "seed")})
     with open(os.path.join(a.out, "samples.csv"), "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys)
         w.writeheader()
