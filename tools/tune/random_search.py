@@ -10,7 +10,6 @@ the drawn values and the summary figures (see sweep.figures). Then it prints, pe
 outcomes in the lower and upper half of its range (a crude sensitivity table).
 """
 import argparse
-import csv
 import os
 import random
 import sys
@@ -79,12 +78,7 @@ def main():
         f["id"] = i
         f["seed"] = sd
         rows.append(f)
-    keys = ["id", "seed"] + sorted({k for r in rows for k in r if k not in ("id", "seed")})
-    with open(os.path.join(a.out, "samples.csv"), "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=keys)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: r.get(k) for k in keys})
+    sweep.write_rows_csv(os.path.join(a.out, "samples.csv"), rows, ["id", "seed"])
     # Sensitivity: outcome means in lower / upper half of each range.
     def outcome(r):
         fell = 1.0 if r.get("fell") else 0.0

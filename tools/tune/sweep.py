@@ -32,6 +32,16 @@ ORCH = os.environ.get("TUNE_ORCH", os.path.join(ROOT, "build-me", "bin", "orches
 LEGS = ["RF", "RH", "LF", "LH"]
 
 
+
+def write_rows_csv(path, rows, first):
+    """Rows (dicts) as CSV: the `first` keys, then every other key found, sorted."""
+    keys = first + sorted({k for r in rows for k in r if k not in first})
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: r.get(k) for k in keys})
+
 def parse_seeds(text):
     out = []
     for part in text.split(","):
@@ -215,12 +225,7 @@ def main():
             f.update(extra_figures(rd))
         f["label"], f["seed"] = label, sd
         rows.append(f)
-    keys = ["label", "seed"] + sorted({k for r in rows for k in r if k not in ("label", "seed")})
-    with open(os.path.join(a.out, "table.csv"), "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=keys)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: r.get(k) for k in keys})
+    write_rows_csv(os.path.join(a.out, "table.csv"), rows, ["label", "seed"])
 
     # Printed table: compact, per-leg columns folded.
     cols = a.cols.split(",")
