@@ -11,6 +11,7 @@
 #include "common/dds.hpp"
 #include "common/legs.hpp"
 #include "common/process.hpp"
+#include "common/run_params.hpp"
 
 namespace neuroloco {
 namespace {
@@ -69,8 +70,8 @@ class ReflexProcess {
         try {
           const YAML::Node root = YAML::Load(c.scenario());
           const ReflexParams p = reflex_param_table().load(root["reflex"], "run/control");
-          const double rate = root["control_rate"] ? root["control_rate"].as<double>() : 60.0;
-          reflex_net_ = std::make_unique<AttitudeReflex>(p, 1.0 / rate);
+          const RunParams run = load_run_params(root, "run/control");
+          reflex_net_ = std::make_unique<AttitudeReflex>(p, 1.0 / run.control_rate);
           run_ = c.run();
           status_.publish(msg::STATUS_RUNNING, run_);
         } catch (const std::exception& e) {

@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "common/run_params.hpp"
 #include "leg_controller/cpg.hpp"
 
 namespace neuroloco {
@@ -28,17 +29,12 @@ LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::stri
   LegConfig c;
   c.controller = controller_param_table().load(root["controller"], source);
   c.joint_map = joint_map_param_table().load(root["joint_map"], source);
-  const std::string timing = root["timing"] ? root["timing"].as<std::string>() : "lockstep";
-  if (timing != "lockstep" && timing != "realtime")
-    throw ParamError(source + ": timing = '" + timing + "' is not one of lockstep, realtime");
-  c.lockstep = timing == "lockstep";
-  const std::string start = root["cpg_start"] ? root["cpg_start"].as<std::string>() : "in_phase";
-  if (start != "in_phase" && start != "random")
-    throw ParamError(source + ": cpg_start = '" + start + "' is not one of in_phase, random");
-  const auto seed = root["seed"] ? root["seed"].as<std::uint64_t>() : 1;
+  const RunParams run = load_run_params(root, source);
+  c.lockstep = run.timing == "lockstep";
+  const auto seed = static_cast<std::uint64_t>(run.seed);
   for (int leg = 0; leg < kLegCount; ++leg) {
     const auto i = static_cast<std::size_t>(leg);
-    if (start == "in_phase") {
+    if (run.cpg_start == "in_phase") {
       // The paper's start: every CPG in the same state.
       c.initial_o1[i] = c.controller.cpg_init_o1;
       c.initial_o2[i] = c.controller.cpg_init_o2;

@@ -8,23 +8,12 @@
 
 #include "body_reflex/attitude_reflex.hpp"
 #include "common/params.hpp"
+#include "common/run_params.hpp"
 #include "leg_controller/controller_params.hpp"
 #include "simulator/plant.hpp"
 
 namespace neuroloco {
 
-struct RunParams {
-  std::string name;
-  double duration;         // s of simulated time
-  double control_rate;     // Hz
-  double hold_until;       // s: the trunk is held in the air until then, then dropped
-  std::string robot;       // URDF path (resolved to an absolute path)
-  int seed;
-  std::string timing;           // lockstep | realtime
-  std::string lost_leg_policy;  // hold | limp
-  std::string cpg_start;        // in_phase (the paper's) | random (each leg's phase from the seed)
-};
-const ParamTable<RunParams>& run_param_table();  // the top-level keys
 
 struct Scenario {
   RunParams run;
