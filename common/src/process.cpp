@@ -19,6 +19,5 @@ void install_stop_handlers() {
 }
 
 bool stop_requested() { return g_stop.load(); }
-void request_stop() { g_stop.store(true); }
 
 }  // namespace neuroloco

@@ -90,9 +90,8 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
     argv.insert(argv.end(), extra.begin(), extra.end());
     children.push_back(spawn(name, argv, (logs / (name + ".log")).string()));
   };
-  auto fail = [&](const std::string& why) {
+  auto fail = [&](const std::string& why) {  // the guard stops the children on the way out
     out.failure = why;
-    stop_all(children, 2.0);
     return out;
   };
   try {

@@ -11,7 +11,6 @@ namespace neuroloco {
 // Installs SIGINT and SIGTERM handlers that set the stop flag (and ignores SIGPIPE).
 void install_stop_handlers();
 bool stop_requested();
-void request_stop();
 
 // Nanoseconds of the steady clock; comparable between processes of one host.
 inline std::int64_t monotonic_ns() {
