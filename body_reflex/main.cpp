@@ -85,7 +85,14 @@ class ReflexProcess {
     }
   }
 
+  // A body state of a tick already answered is the simulator sending it again (for a leg waiting on this
+  // process after a restart): the same reflexes are sent again; the network does not step twice.
   void answer(const msg::BodyState& b) {
+    if (answered_ && b.tick() <= last_[0].tick()) {
+      if (b.tick() == last_[0].tick())
+        for (std::size_t i = 0; i < 4; ++i) reflex_[i]->write(&last_[i]);
+      return;
+    }
     ReflexInput in;
     in.roll = b.roll();
     in.pitch = b.pitch();
@@ -99,7 +106,9 @@ class ReflexProcess {
       r.hip2(out[i].hip2);
       r.knee(out[i].knee);
       reflex_[i]->write(&r);
+      last_[i] = r;
     }
+    answered_ = true;
   }
 
   dds::Node node_;
@@ -111,6 +120,8 @@ class ReflexProcess {
   std::uint64_t run_ = 0;
   bool finished_ = false, failed_ = false;
   std::unique_ptr<AttitudeReflex> reflex_net_;
+  std::array<msg::ReflexCommand, kLegCount> last_{};  // the reflexes of the last tick answered
+  bool answered_ = false;
 };
 
 }  // namespace

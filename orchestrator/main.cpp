@@ -14,6 +14,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include "common/dds.hpp"
 #include "common/process.hpp"
 #include "orchestrator/bench.hpp"
 #include "orchestrator/dds_run.hpp"
@@ -67,6 +68,7 @@ struct RunOptions {
   std::vector<std::string> sets;
   int domain = -1;
   bool report = true;
+  bool attach = false;
   double discovery_timeout = 20.0;
 };
 
@@ -78,6 +80,10 @@ int run_command(const RunOptions& o) {
     s = Scenario::load(o.scenario, sets);
   } catch (const std::exception& e) {
     std::cerr << "orchestrator: bad scenario: " << e.what() << "\n";
+    return 2;
+  }
+  if (o.mode == "inprocess" && o.attach) {
+    std::cerr << "orchestrator: --attach records a run of processes started by others; it needs --mode dds\n";
     return 2;
   }
   if (o.mode == "inprocess" && s.run.timing == "realtime") {
@@ -93,7 +99,7 @@ int run_command(const RunOptions& o) {
     if (o.mode == "inprocess") {
       RunSinks sinks;
       sinks.row = [&](const TelemetryRecord& r) { rd.add_row(r); };
-      sinks.event = [&](double t, const std::string& k, const std::string& d) { rd.add_event(t, k, d); };
+      sinks.event = [&](double t, const std::string& k, const std::string& d) { rd.add_event(t, k, d, wall_ns()); };
       sinks.progress = [&](double t) { progress.show(t); };
       const RunTiming t = run_inprocess(s, sinks);
       outcome.timing = t;
@@ -101,7 +107,9 @@ int run_command(const RunOptions& o) {
     } else {
       DdsRunOptions d;
       d.bin_dir = bin_dir().string();
-      d.domain = claim_domain(o.domain);
+      // Attached, the domain is the one the others were started on ($NEUROLOCO_DOMAIN in docker/compose.yaml).
+      d.domain = o.attach ? (o.domain >= 0 ? o.domain : neuroloco::dds::default_domain()) : claim_domain(o.domain);
+      d.attach = o.attach;
       d.discovery_timeout_s = o.discovery_timeout;
       outcome = run_dds(s, d, rd, progress);
     }
@@ -158,6 +166,10 @@ int main(int argc, char** argv) {
   run->add_option("--discovery-timeout", o.discovery_timeout, "seconds to wait for every process to be discovered")
       ->check(CLI::Range(1.0, 600.0));
   run->add_flag("!--no-figures", o.report, "do not draw the figures");
+  run->add_flag("--attach", o.attach,
+                "start no process: wait for the six processes started by others (docker-compose), run and record "
+                "the scenario, and end the run with STOP; the scenario's faults are then injected from outside "
+                "(docker/fault.sh)");
   std::vector<std::string> report_dirs;
   std::string report_out;
   auto* report = app.add_subcommand("report", "draw the figures and one-page report of run directories "

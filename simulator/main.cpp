@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -31,6 +32,9 @@ using Clock = std::chrono::steady_clock;
 const std::vector<std::string> kPeers{"leg_RF", "leg_RH", "leg_LF", "leg_LH", "body_reflex"};
 // Lockstep: how long a live leg may leave a tick unanswered before it is sent that tick's sensors again.
 constexpr auto kResendAfter = std::chrono::milliseconds(50);
+// Lockstep: how long a tick is held for a scheduled fault to take effect (the process seen lost, or back).
+// (Less than the orchestrator's 30 s stall watchdog, so that a fault that does not happen is reported as such.)
+constexpr auto kFaultWait = std::chrono::seconds(10);
 
 class SimulatorProcess {
  public:
@@ -41,6 +45,8 @@ class SimulatorProcess {
         body_(node_.writer(node_.topic<msg::BodyStatePubSubType>(dds::kBodyStateTopic), dds::Role::kTick)),
         telemetry_(node_.writer(node_.topic<msg::TelemetryRowPubSubType>(dds::kTelemetryTopic), dds::Role::kRecord)),
         event_(node_.writer(node_.topic<msg::RunEventPubSubType>(dds::kEventTopic), dds::Role::kRecord)),
+        // The body reflex's liveliness, and which tick it has answered (it writes LH's reflex last).
+        reflex_live_(node_.reader(node_.topic<msg::ReflexCommandPubSubType>(dds::reflex_topic(3)), dds::Role::kTickLive)),
         status_(node_, "simulator") {
     for (int i = 0; i < kLegCount; ++i) {
       const auto k = static_cast<std::size_t>(i);
@@ -83,7 +89,8 @@ class SimulatorProcess {
   bool peers_matched() const {
     for (std::size_t i = 0; i < kLegCount; ++i)
       if (dds::matched_readers(sensor_[i]) == 0 || dds::matched_writers(command_[i]) == 0) return false;
-    return dds::matched_readers(body_) > 0 && dds::matched_readers(telemetry_) > 0;
+    return dds::matched_readers(body_) > 0 && dds::matched_readers(telemetry_) > 0 &&
+           dds::matched_writers(reflex_live_) > 0;
   }
 
   void event(double t, const std::string& kind, const std::string& detail) {
@@ -92,10 +99,12 @@ class SimulatorProcess {
     e.t(t);
     e.kind(kind);
     e.detail(detail);
+    e.wall_ns(wall_ns());
     event_->write(&e);
   }
 
-  // Waits until every peer reports RUNNING for this run (they have configured from the scenario).
+  // Waits until every peer reports RUNNING for this run (they have configured from the scenario) and every
+  // leg's and the reflex's writer is alive (so that tick 0 starts with every process counted in).
   bool wait_for_peers(std::chrono::seconds timeout, std::string& missing) {
     std::map<std::string, bool> running;
     const auto deadline = Clock::now() + timeout;
@@ -104,8 +113,12 @@ class SimulatorProcess {
       while (dds::take_one(status_in_, s))
         if (s.run() == run_ && s.state() == msg::STATUS_RUNNING) running[s.name()] = true;
       missing.clear();
-      for (const auto& p : kPeers)
-        if (!running[p]) missing += (missing.empty() ? "" : ", ") + p;
+      for (const auto& p : kPeers) {
+        const auto leg = p.rfind("leg_", 0) == 0 ? leg_index(p.substr(4)) : std::nullopt;
+        const bool alive = leg ? dds::alive_writers(command_[static_cast<std::size_t>(*leg)]) > 0
+                               : dds::alive_writers(reflex_live_) > 0;
+        if (!running[p] || !alive) missing += (missing.empty() ? "" : ", ") + p;
+      }
       if (missing.empty()) return true;
       std::this_thread::sleep_for(5ms);
     }
@@ -135,6 +148,11 @@ class SimulatorProcess {
 
     std::array<bool, kLegCount> alive{};
     for (std::size_t i = 0; i < kLegCount; ++i) alive[i] = dds::alive_writers(command_[i]) > 0;
+    reflex_alive_ = dds::alive_writers(reflex_live_) > 0;
+    faults_ = s.faults;
+    kills_done_ = 0;
+    reflex_tick_ = -1;
+    restarted_.assign(faults_.size(), false);
     std::array<sim::LegSetPoint, kLegCount> set{};
     std::array<LegReport, kLegCount> reports{};
     sim::PlantSensors sensors = plant->sensors();
@@ -152,6 +170,7 @@ class SimulatorProcess {
         dropped = true;
         event(sensors.t, "drop", "the trunk is released");
       }
+      run_faults(sensors.t, n, lockstep, alive, *plant, limp);
       publish_sensors(sensors, tick);
       const auto t_pub = Clock::now();
 
@@ -169,6 +188,8 @@ class SimulatorProcess {
           for (std::size_t i = 0; i < kLegCount; ++i)
             if (alive[i] && !got[i] && Clock::now() - sent[i] > kResendAfter) {
               sensor_[i]->write(&last_sensor_[i]);
+              // The body state too: a leg may be waiting for a reflex that a restarted body reflex never saw.
+              body_->write(&last_body_);
               sent[i] = Clock::now();
               ++resends;
             }
@@ -245,6 +266,7 @@ class SimulatorProcess {
     b.vx(s.body.vx);
     for (std::size_t i = 0; i < kLegCount; ++i) b.grf()[i] = s.legs[i].grf;
     body_->write(&b);
+    last_body_ = b;
   }
 
   // Takes every command waiting; the ones of this tick fill `got`, and the newest of any tick is the set point.
@@ -272,7 +294,60 @@ class SimulatorProcess {
       event(t, now ? "leg_rejoined" : "leg_lost", leg_name(static_cast<int>(i)));
       if (limp) plant.set_leg_enabled(static_cast<int>(i), now);
     }
+    const bool reflex = dds::alive_writers(reflex_live_) > 0;
+    if (reflex != reflex_alive_) {
+      reflex_alive_ = reflex;
+      event(t, reflex ? "reflex_rejoined" : "reflex_lost", "body_reflex");
+    }
   }
+
+  // The scenario's faults due at time t (the orchestrator, or docker/fault.sh, acts on the events). In lockstep
+  // the tick is held until the fault has taken effect, so that the kill and the rejoin fall on the same ticks in
+  // every run; in realtime the run goes on.
+  void run_faults(double t, long tick, bool lockstep, std::array<bool, kLegCount>& alive, sim::Plant& plant,
+                  bool limp) {
+    // Each condition below also keeps the liveliness (and its events) up to date.
+    auto is_alive = [&](const Fault& f) {
+      update_liveliness(t, alive, plant, limp);
+      if (f.kill == "body_reflex") return reflex_alive_;
+      return alive[static_cast<std::size_t>(*leg_index(f.kill))];
+    };
+    // The body reflex has sent its answer to the previous tick (the legs use it at this one).
+    auto reflex_answered = [&] {
+      msg::ReflexCommand r;
+      while (dds::take_one(reflex_live_, r))
+        if (r.run() == run_) reflex_tick_ = std::max<long>(reflex_tick_, static_cast<long>(r.tick()));
+      update_liveliness(t, alive, plant, limp);
+      return reflex_tick_ >= tick - 1 || !reflex_alive_;
+    };
+    auto hold = [&](const Fault& f, const std::function<bool()>& done, const std::string& what) {
+      if (!lockstep) return;
+      const auto deadline = Clock::now() + kFaultWait;
+      while (!done() && !stop_requested()) {
+        if (Clock::now() > deadline) {
+          event(t, "fault_timeout", f.process() + " was not " + what + " within " +
+                                        std::to_string(kFaultWait.count()) + " s of wall time; the run goes on");
+          return;
+        }
+        std::this_thread::sleep_for(1ms);
+      }
+    };
+    // Restarts first (a process may be restarted and killed again at the same tick).
+    for (std::size_t k = 0; k < kills_done_; ++k) {
+      const Fault& f = faults_[k];
+      if (!f.restarts() || f.restart_at() > t + 1e-9 || restarted_[k]) continue;
+      restarted_[k] = true;
+      event(t, "restart_due", f.process());
+      hold(f, [&] { return is_alive(f); }, "back");
+    }
+    for (; kills_done_ < faults_.size() && faults_[kills_done_].at <= t + 1e-9; ++kills_done_) {
+      const Fault& f = faults_[kills_done_];
+      if (f.kill == "body_reflex") hold(f, reflex_answered, "done with tick " + std::to_string(tick - 1));
+      event(t, "fault_due", f.process());
+      hold(f, [&] { return !is_alive(f); }, "seen lost");
+    }
+  }
+
 
   dds::Node node_;
   dds::fdds::DataReader* control_;
@@ -280,12 +355,19 @@ class SimulatorProcess {
   dds::fdds::DataWriter* body_;
   dds::fdds::DataWriter* telemetry_;
   dds::fdds::DataWriter* event_;
+  dds::fdds::DataReader* reflex_live_;
   dds::StatusPublisher status_;
   std::array<dds::fdds::DataWriter*, kLegCount> sensor_{};
   std::array<dds::fdds::DataReader*, kLegCount> command_{};
   dds::fdds::WaitSet control_ws_, commands_ws_;
   std::uint64_t run_ = 0;
   std::array<msg::LegSensor, kLegCount> last_sensor_{};  // this tick's samples, for a resend
+  msg::BodyState last_body_;
+  bool reflex_alive_ = false;
+  long reflex_tick_ = -1;  // the newest tick the body reflex has answered (seen on reflex/LH)
+  std::vector<Fault> faults_;  // the scenario's, in time order
+  std::size_t kills_done_ = 0;
+  std::vector<bool> restarted_;  // the restart of faults_[k] is done
   long reflex_missed_ = 0;  // commands computed without the reflex of the previous tick
 };
 

@@ -14,10 +14,23 @@
 
 namespace neuroloco {
 
-Child spawn(const std::string& name, const std::vector<std::string>& argv, const std::string& log) {
+Child spawn(const std::string& name, const std::vector<std::string>& argv, const std::string& log,
+            const std::vector<std::string>& env) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  // The environment is built before the fork (nothing but async-signal-safe calls after it).
+  std::vector<std::string> vars = env;
+  for (char** e = environ; *e; ++e) {
+    const std::string v(*e);
+    const std::string key = v.substr(0, v.find('=') + 1);
+    bool replaced = false;
+    for (const auto& x : env) replaced = replaced || x.rfind(key, 0) == 0;
+    if (!replaced) vars.push_back(v);
+  }
+  std::vector<char*> envp;
+  for (auto& v : vars) envp.push_back(v.data());
+  envp.push_back(nullptr);
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot write " + log + ": " + std::strerror(errno));
   const pid_t parent = ::getpid();
@@ -36,7 +49,7 @@ Child spawn(const std::string& name, const std::vector<std::string>& argv, const
     // Background jobs of non-interactive shells start with SIGINT ignored; children must see it.
     ::signal(SIGINT, SIG_DFL);
     ::signal(SIGTERM, SIG_DFL);
-    ::execv(args[0], args.data());
+    ::execve(args[0], args.data(), envp.data());
     static const char msg[] = "cannot execute the process\n";
     (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);
     ::_exit(127);
@@ -81,6 +94,13 @@ void stop_all(std::vector<Child>& children, double grace_s) {
       ::waitpid(c.pid, &c.status, 0);
       c.exited = true;
     }
+}
+
+void kill_now(Child& c) {
+  if (c.exited) return;
+  ::kill(c.pid, SIGKILL);
+  ::waitpid(c.pid, &c.status, 0);
+  c.exited = true;
 }
 
 std::string describe_exit(const Child& c) {

@@ -1,6 +1,9 @@
 #include "orchestrator/dds_run.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <random>
@@ -68,6 +71,26 @@ std::string failed_child(const Child& c) {
   return c.name + " " + describe_exit(c) + "; the end of its log (" + c.log + "):\n" + log_tail(c, 8);
 }
 
+// Attached: the processes are not ours to stop; wait a little for each to confirm it has left the run.
+RunOutcome& end_attached(Recorder& rec, std::uint64_t run, RunOutcome& out) {
+  std::map<std::string, bool> stopped;
+  const auto t_stop = Clock::now();
+  while (seconds_since(t_stop) < 3.0 && stopped.size() < 6) {
+    msg::ProcessStatus st;
+    while (dds::take_one(rec.status, st))
+      if (st.state() == msg::STATUS_STOPPED && st.run() == run) stopped[st.name()] = true;
+    dds::wait_for_data(rec.ws, 20ms);
+  }
+  std::string missing;
+  for (const auto& name : {"simulator", "body_reflex", "leg_RF", "leg_RH", "leg_LF", "leg_LH"})
+    if (!stopped[name]) missing += (missing.empty() ? "" : ", ") + std::string(name);
+  if (!missing.empty())
+    std::fprintf(stderr, "orchestrator: no STOPPED status within 3 s from %s (their containers may still run)\n",
+                 missing.c_str());
+  out.completed = true;
+  return out;
+}
+
 // Stops the children however run_dds leaves (a no-op for those already reaped).
 struct ChildrenGuard {
   std::vector<Child>& children;
@@ -75,6 +98,11 @@ struct ChildrenGuard {
 };
 
 }  // namespace
+
+const std::vector<std::string>& process_names() {
+  static const std::vector<std::string> names{"simulator", "body_reflex", "leg_RF", "leg_RH", "leg_LF", "leg_LH"};
+  return names;
+}
 
 RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, Progress& progress) {
   RunOutcome out;
@@ -85,35 +113,63 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   const std::string domain = std::to_string(o.domain);
   std::vector<Child> children;
   ChildrenGuard guard{children};
-  auto start = [&](const std::string& name, const std::string& exe, std::vector<std::string> extra) {
-    std::vector<std::string> argv{(fs::path(o.bin_dir) / exe).string(), "--domain", domain};
-    argv.insert(argv.end(), extra.begin(), extra.end());
-    children.push_back(spawn(name, argv, (logs / (name + ".log")).string()));
+  std::map<std::string, std::vector<std::string>> argv_of;  // to start a killed process again
+  std::map<std::string, int> starts;
+  // A run with faults goes over UDP alone (unless NEUROLOCO_TRANSPORT says otherwise): Fast DDS 2.9's shared
+  // memory transport does not survive SIGKILLed peers (measured: a run restarting a leg 20 times stalled at the
+  // 5th restart over shared memory, and passed 20 of 20 over UDP; upstream issues 5053 and 5469).
+  std::vector<std::string> env;
+  if (!s.faults.empty() && !std::getenv("NEUROLOCO_TRANSPORT")) env.push_back("NEUROLOCO_TRANSPORT=udp");
+  auto start = [&](const std::string& name) {
+    const int k = ++starts[name];
+    const std::string log = name + (k == 1 ? "" : "." + std::to_string(k)) + ".log";
+    children.push_back(spawn(name, argv_of.at(name), (logs / log).string(), env));
   };
   auto fail = [&](const std::string& why) {  // the guard stops the children on the way out
     out.failure = why;
     return out;
   };
+  for (const auto& name : process_names()) {
+    const std::string exe = name.rfind("leg_", 0) == 0 ? "leg_controller" : name;
+    argv_of[name] = {(fs::path(o.bin_dir) / exe).string(), "--domain", domain};
+    if (exe == "leg_controller") argv_of[name].insert(argv_of[name].end(), {"--leg", name.substr(4)});
+  }
   try {
-    start("simulator", "simulator", {});
-    start("body_reflex", "body_reflex", {});
-    for (int i = 0; i < kLegCount; ++i) start(std::string("leg_") + leg_name(i), "leg_controller", {"--leg", leg_name(i)});
+    if (!o.attach)
+      for (const auto& name : process_names()) start(name);
   } catch (const std::exception& e) {
     return fail(e.what());
   }
   // The recorder's participant comes after the children, so that they inherit none of its sockets.
   Recorder rec(o.domain);
-  // Statuses count only from this run's own children (not from another run's processes on the domain).
+  // Statuses count only from this run's own children (not from another run's processes on the domain);
+  // attached, from any process of the right name.
   std::map<std::string, int> pid_of;
   for (const auto& c : children) pid_of[c.name] = static_cast<int>(c.pid);
   auto ours = [&](const msg::ProcessStatus& st) {
+    if (o.attach) return std::find(process_names().begin(), process_names().end(), st.name()) != process_names().end();
     const auto it = pid_of.find(st.name());
     return it != pid_of.end() && it->second == st.pid();
+  };
+  // A fault the simulator announces: the process is killed now, or started afresh (attached: docker/fault.sh).
+  auto inject = [&](const std::string& kind, const std::string& name) {
+    if (o.attach || !argv_of.count(name)) return;
+    auto it = std::find_if(children.begin(), children.end(),
+                           [&](const Child& c) { return c.name == name && !c.exited; });
+    if (kind == "fault_due" && it != children.end()) {
+      rd.add_injection(wall_ns(), "kill", name);
+      kill_now(*it);
+      children.erase(it);
+    } else if (kind == "restart_due" && it == children.end()) {
+      rd.add_injection(wall_ns(), "restart", name);
+      start(name);
+      pid_of[name] = static_cast<int>(children.back().pid);
+    }
   };
 
   // Discovery: every process reports READY once it has matched the peers it talks to.
   std::map<std::string, bool> ready;
-  for (const auto& c : children) ready[c.name] = false;
+  for (const auto& name : process_names()) ready[name] = false;
   while (true) {
     msg::ProcessStatus st;
     while (dds::take_one(rec.status, st))
@@ -152,8 +208,15 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
       progress.show(row.t());
     }
     msg::RunEvent ev;
-    while (dds::take_one(rec.events, ev))
-      if (ev.run() == run) rd.add_event(ev.t(), ev.kind(), ev.detail());
+    while (dds::take_one(rec.events, ev)) {
+      if (ev.run() != run) continue;
+      rd.add_event(ev.t(), ev.kind(), ev.detail(), ev.wall_ns());
+      try {
+        inject(ev.kind(), ev.detail());
+      } catch (const std::exception& e) {
+        return fail("cannot start " + ev.detail() + " again: " + e.what());
+      }
+    }
     msg::ProcessStatus st;
     while (dds::take_one(rec.status, st)) {
       if (!ours(st) || (st.run() != run && st.run() != 0)) continue;
@@ -185,6 +248,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
 
   // The end: every process leaves on STOP; any that does not is terminated.
   rec.send(run, msg::CONTROL_STOP, "");
+  if (o.attach) return end_attached(rec, run, out);
   const auto t_stop = Clock::now();
   while (seconds_since(t_stop) < 3.0) {
     reap(children);

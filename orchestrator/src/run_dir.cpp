@@ -12,6 +12,7 @@
 
 #include "analysis/gait_analysis.hpp"
 #include "analysis/json.hpp"
+#include "analysis/fault_analysis.hpp"
 #include "analysis/summary_json.hpp"
 #include "analysis/telemetry.hpp"
 
@@ -48,7 +49,8 @@ RunDirectory::RunDirectory(const std::string& dir, const Scenario& s, const std:
       mode_(mode),
       scenario_(s),
       telemetry_((fs::path(dir) / "telemetry.csv").string(), telemetry_header()),
-      events_((fs::path(dir) / "events.csv").string()) {
+      events_((fs::path(dir) / "events.csv").string()),
+      injections_((fs::path(dir) / "injections.csv").string(), "wall_ns,action,process") {
   std::ofstream(fs::path(dir) / "scenario.yaml") << s.to_yaml();
   loop_us_.reserve(static_cast<std::size_t>(s.ticks()));
   line_.reserve(4096);
@@ -62,7 +64,13 @@ void RunDirectory::add_row(const TelemetryRecord& r) {
   if (mode_ == "dds") loop_us_.push_back(r.loop_us);
 }
 
-void RunDirectory::add_event(double t, const std::string& kind, const std::string& detail) { events_.add(t, kind, detail); }
+void RunDirectory::add_event(double t, const std::string& kind, const std::string& detail, std::int64_t wall_ns) {
+  events_.add(t, kind, detail, wall_ns);
+}
+
+void RunDirectory::add_injection(std::int64_t wall_ns, const std::string& action, const std::string& process) {
+  injections_.write_line(std::to_string(wall_ns) + "," + action + "," + process);
+}
 
 void RunDirectory::finish(const RunOutcome& o) {
   using analysis::Json;
@@ -97,7 +105,7 @@ void RunDirectory::finish(const RunOutcome& o) {
   std::string text = root.dump(2);
   try {
     if (rows_ > 0) {
-      const analysis::GaitSummary g = analysis::analyze(analysis::read_telemetry_csv(telemetry_.path()));
+      const analysis::GaitSummary g = analysis::analyze_run_dir(dir_);
       text = analysis::merge_summary_json(text, g);
       summary_ = analysis::human_summary(g);
       std::ofstream phases(fs::path(dir_) / "gait_phases.csv");

@@ -22,3 +22,7 @@ if(_no_mpl EQUAL 0)
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/report.py ${_run} --check)
   set_tests_properties(analysis_report_py PROPERTIES FIXTURES_REQUIRED analysis_summary)
 endif()
+
+# The scenario's faults list and base key.
+neuroloco_test(test_scenario SOURCES test_scenario_faults.cpp LIBS neuroloco_run)
+target_compile_definitions(test_scenario PRIVATE NEUROLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

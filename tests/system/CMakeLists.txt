@@ -5,3 +5,9 @@ neuroloco_test(test_distributed
 target_compile_definitions(test_distributed PRIVATE NEUROLOCO_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                            NEUROLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_distributed orchestrator simulator leg_controller body_reflex)
+
+# Fault injection: kills and restarts by the orchestrator, checked against the in-process model of the fault.
+neuroloco_test(test_faults SOURCES test_faults.cpp)
+target_compile_definitions(test_faults PRIVATE NEUROLOCO_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                           NEUROLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_faults orchestrator simulator leg_controller body_reflex analyze_run)

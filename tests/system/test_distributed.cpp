@@ -29,95 +29,9 @@
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-namespace {
+#include "system_helpers.hpp"
 
-const std::string kBin = NEUROLOCO_BIN_DIR;
-const std::string kSrc = NEUROLOCO_SOURCE_DIR;
-
-// A DDS domain of this test process's own, so parallel tests never see each other.
-int test_domain(int offset) { return 100 + static_cast<int>((getpid() * 7 + offset) % 100); }
-
-struct Proc {
-  pid_t pid = -1;
-  std::string out;  // file with its stdout and stderr
-};
-
-// Starts argv in its own process group, output to a file.
-Proc start(const std::vector<std::string>& argv, const std::string& out) {
-  Proc p;
-  p.out = out;
-  p.pid = fork();
-  if (p.pid == 0) {
-    setpgid(0, 0);
-    FILE* f = std::fopen(out.c_str(), "w");
-    dup2(fileno(f), 1);
-    dup2(fileno(f), 2);
-    std::vector<char*> a;
-    for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-    a.push_back(nullptr);
-    execv(a[0], a.data());
-    _exit(127);
-  }
-  return p;
-}
-
-// Waits up to `timeout` for p to exit; returns its waitpid status, or -1 on timeout.
-int wait_exit(const Proc& p, std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
-    int st = 0;
-    if (waitpid(p.pid, &st, WNOHANG) == p.pid) return st;
-    std::this_thread::sleep_for(5ms);
-  }
-  return -1;
-}
-
-void kill_group(const Proc& p) {
-  kill(-p.pid, SIGKILL);
-  int st;
-  waitpid(p.pid, &st, 0);
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-// Runs a command to completion (up to 5 minutes); returns its exit code and output.
-int run(const std::vector<std::string>& argv, std::string* output = nullptr) {
-  const std::string out = ::testing::TempDir() + "/cmd_" + std::to_string(getpid()) + ".txt";
-  const Proc p = start(argv, out);
-  const int st = wait_exit(p, std::chrono::minutes(5));
-  if (st == -1) kill_group(p);
-  if (output) *output = slurp(out);
-  return st != -1 && WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-std::vector<std::string> orchestrator_run(const std::string& mode, const std::string& out, int domain,
-                                          std::vector<std::string> sets) {
-  std::vector<std::string> a{kBin + "/orchestrator", "run", kSrc + "/scenarios/flat.yaml", "--mode", mode, "--out", out,
-                             "--no-figures", "--domain", std::to_string(domain)};
-  for (const auto& s : sets) a.insert(a.end(), {"--set", s});
-  return a;
-}
-
-// telemetry.csv without its last column (loop_us, the one wall-clock column).
-std::vector<std::string> rows_without_loop_us(const std::string& path) {
-  std::ifstream f(path);
-  std::vector<std::string> rows;
-  for (std::string line; std::getline(f, line);) rows.push_back(line.substr(0, line.rfind(',')));
-  return rows;
-}
-
-std::string fresh_dir(const std::string& name) {
-  const fs::path d = fs::path(::testing::TempDir()) / ("neuroloco_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  return d.string();
-}
-
-}  // namespace
+using namespace neuroloco_test;
 
 // The distributed system is proven by the reference: the lockstep DDS run and the in-process run of the same
 // scenario write the same telemetry, value for value, apart from the wall-clock column.
@@ -297,29 +211,6 @@ TEST(Distributed, KilledRunLeavesReadableTelemetryAndNothingInTheWay) {
   EXPECT_EQ(run(orchestrator_run("dds", fresh_dir("after_kill"), domain, {"duration=3", "hold_until=1"}), &log), 0) << log;
 }
 
-namespace {
-
-// The pid of the child of `parent` whose command line contains `needle` (from /proc), or -1.
-pid_t child_with(pid_t parent, const std::string& needle) {
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string name = e.path().filename();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::string stat = slurp(e.path() / "stat");
-    const auto close = stat.rfind(')');
-    if (close == std::string::npos) continue;
-    std::istringstream rest(stat.substr(close + 2));
-    std::string state;
-    long ppid = 0;
-    rest >> state >> ppid;
-    if (ppid != parent) continue;
-    std::string cmd = slurp(e.path() / "cmdline");
-    std::replace(cmd.begin(), cmd.end(), '\0', ' ');
-    if (cmd.find(needle) != std::string::npos) return static_cast<pid_t>(std::stol(name));
-  }
-  return -1;
-}
-
-}  // namespace
 
 // A leg that stops answering for longer than its liveliness lease is lost and the lockstep run goes on without
 // it; when it answers again it rejoins (it is sent the current tick again) and the run completes.

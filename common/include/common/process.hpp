@@ -18,4 +18,11 @@ inline std::int64_t monotonic_ns() {
       .count();
 }
 
+// Nanoseconds of the wall clock (CLOCK_REALTIME): what a host's processes, its containers and a shell's
+// `date +%s%N` share, for delays between events stamped by different programs (a kill and its detection).
+inline std::int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
 }  // namespace neuroloco

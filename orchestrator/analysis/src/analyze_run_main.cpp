@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "analysis/gait_analysis.hpp"
+#include "analysis/fault_analysis.hpp"
 #include "analysis/summary_json.hpp"
 #include "analysis/telemetry.hpp"
 
@@ -83,8 +84,7 @@ int main(int argc, char** argv) {
       table.set(opt, key, kv.substr(eq + 1), "--set");
     }
 
-    const Telemetry tel = read_telemetry_csv((dir / "telemetry.csv").string());
-    const GaitSummary s = analyze(tel, opt);
+    const GaitSummary s = analyze_run_dir(dir.string(), opt);
 
     const fs::path summary = dir / "summary.json";
     const std::string existing = fs::exists(summary) ? read_file(summary) : std::string();

@@ -218,6 +218,30 @@ void canonical_roll_pitch(double roll, double pitch, double& roll_out, double& p
   pitch_out = p;
 }
 
+namespace {
+
+// Step 5: every relative phase has enough samples with t in [a, b] and a small enough circular std.
+bool window_stable(const std::array<std::vector<PhaseSample>, 3>& samples, const AnalysisOptions& opt, double a,
+                   double b, std::array<CircularStat, 3>* stats) {
+  bool ok = true;
+  for (std::size_t j = 0; j < 3; ++j) {
+    const auto& v = samples[j];  // sorted by t
+    auto lo = std::lower_bound(v.begin(), v.end(), a - 1e-9, [](const PhaseSample& s, double x) { return s.t < x; });
+    std::vector<double> ph;
+    for (; lo != v.end() && lo->t <= b + 1e-9; ++lo) ph.push_back(lo->phase);
+    const CircularStat cs = circular_stats(ph);
+    if (stats) (*stats)[j] = cs;
+    ok = ok && cs.n >= opt.min_phase_samples && cs.std <= opt.max_phase_std;
+  }
+  return ok;
+}
+
+}  // namespace
+
+bool window_stable(const GaitSummary& s, double a, double b) {
+  return window_stable(s.phase_samples, s.options, a, b, nullptr);
+}
+
 GaitSummary analyze(const Telemetry& tel, const AnalysisOptions& opt) {
   analysis_param_table().check(opt);
   GaitSummary out;
@@ -351,21 +375,8 @@ GaitSummary analyze(const Telemetry& tel, const AnalysisOptions& opt) {
       if (row.onsets[j]++ == 0) row.phase[j] = ph;
     }
   }
-  auto window_stats = [&](std::size_t j, double a, double b) {  // samples with a <= t <= b (sorted by t)
-    const auto& v = out.phase_samples[j];
-    auto lo = std::lower_bound(v.begin(), v.end(), a - 1e-9, [](const PhaseSample& s, double x) { return s.t < x; });
-    std::vector<double> ph;
-    for (; lo != v.end() && lo->t <= b + 1e-9; ++lo) ph.push_back(lo->phase);
-    return circular_stats(ph);
-  };
   auto stable = [&](double a, double b, std::array<CircularStat, 3>* stats) {
-    bool ok = true;
-    for (std::size_t j = 0; j < 3; ++j) {
-      const CircularStat cs = window_stats(j, a, b);
-      if (stats) (*stats)[j] = cs;
-      ok = ok && cs.n >= opt.min_phase_samples && cs.std <= opt.max_phase_std;
-    }
-    return ok;
+    return window_stable(out.phase_samples, opt, a, b, stats);
   };
 
   // ---- 5: convergence: windows ending at each tick from drop + window_s on ----

@@ -1,5 +1,7 @@
 #include "analysis/summary_json.hpp"
 
+#include "analysis/fault_analysis.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <ostream>
@@ -128,6 +130,22 @@ Json summary_to_json(const GaitSummary& s) {
   learning.set("running", gamma_section(s.learning.running));
   root.set("learning", learning);
 
+  Json faults = Json::array();
+  for (const FaultResult& f : s.faults) {
+    Json j = Json::object();
+    j.set("process", f.process);
+    j.set("kill_t", f.kill_t);
+    j.set("lost_t", f.lost_t);
+    j.set("detection_ms", f.detection_ms);
+    j.set("restart_t", f.restart_t);
+    j.set("rejoin_t", f.rejoin_t);
+    j.set("recovery_s", f.recovery_s);
+    j.set("recovered", f.recovered);
+    j.set("fell", f.fell);
+    faults.push_back(j);
+  }
+  root.set("faults", faults);
+
   Json an = Json::object();
   an.set("drop_s", s.drop_s);
   an.set("end_s", s.end_s);
@@ -213,6 +231,11 @@ std::string human_summary(const GaitSummary& s) {
        yn(c.lh_rh_alternate) + ", RH follows RF " + yn(c.rh_follows_rf) + ", LH follows LF " + yn(c.lh_follows_lf) +
        ", duty " + yn(c.duty_factor_ok) + ", clearance " + yn(c.swing_clearance_ok) + ", speed " + yn(c.speed_ok) +
        ", no fall " + yn(c.no_fall) + ")\n";
+  for (const FaultResult& f : s.faults)
+    o += "fault: " + f.process + " killed at " + fmt(f.kill_t, "%.2f") + " s, seen lost after " +
+         fmt(f.detection_ms, "%.0f") + " ms, rejoined at " + fmt(f.rejoin_t, "%.2f") + " s, " +
+         (f.recovered ? "stable again " + fmt(f.recovery_s, "%.2f") + " s after the rejoin" : std::string("not stable again")) +
+         (f.fell ? ", FELL" : ", no fall") + "\n";
   return o;
 }
 

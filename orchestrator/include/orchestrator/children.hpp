@@ -15,10 +15,14 @@ struct Child {
   int status = 0;    // waitpid status once exited
 };
 
-// Starts `argv` with stdout and stderr to `log`; throws std::runtime_error.
-Child spawn(const std::string& name, const std::vector<std::string>& argv, const std::string& log);
+// Starts `argv` with stdout and stderr to `log`, in this process's environment plus `env` ("KEY=VALUE", which
+// replace variables of the same name); throws std::runtime_error.
+Child spawn(const std::string& name, const std::vector<std::string>& argv, const std::string& log,
+            const std::vector<std::string>& env = {});
 // Reaps children that have exited; returns the first one that exited since the last call, or nullptr.
 Child* reap(std::vector<Child>& children);
+// SIGKILL, now, and reaps it (a fault injected by the orchestrator).
+void kill_now(Child& c);
 // SIGTERM to the live ones, then SIGKILL to any still alive after `grace_s`; reaps them all.
 void stop_all(std::vector<Child>& children, double grace_s);
 std::string describe_exit(const Child& c);  // "exited with 1", "killed by signal 9"

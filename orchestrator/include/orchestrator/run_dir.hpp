@@ -1,7 +1,8 @@
-// A run directory (DESIGN.md): scenario.yaml, telemetry.csv and events.csv written as the run goes,
-// summary.json and figures/ at the end.
+// A run directory (DESIGN.md): scenario.yaml, telemetry.csv, events.csv and injections.csv written as the run
+// goes, summary.json and figures/ at the end.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,10 @@ class RunDirectory {
   // Creates the directory (refusing one that already holds a run) and writes scenario.yaml.
   RunDirectory(const std::string& dir, const Scenario& s, const std::string& mode);
   void add_row(const TelemetryRecord& r);
-  void add_event(double t, const std::string& kind, const std::string& detail);
+  void add_event(double t, const std::string& kind, const std::string& detail, std::int64_t wall_ns);
+  // injections.csv: wall_ns,action,process: what was done to a process (kill, restart), and when. docker/fault.sh
+  // appends to the same file when it injects the faults of a run in containers.
+  void add_injection(std::int64_t wall_ns, const std::string& action, const std::string& process);
   // Writes summary.json.
   void finish(const RunOutcome& o);
   // Draws the figures with tools/report.py (a failure there is reported, not fatal).
@@ -41,6 +45,7 @@ class RunDirectory {
   Scenario scenario_;
   CsvFile telemetry_;
   EventLog events_;
+  CsvFile injections_;
   std::string line_;
   long rows_ = 0;
   std::vector<double> loop_us_;

@@ -1,5 +1,6 @@
 #include "run/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -12,7 +13,88 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::set<std::string> kSections{"plant", "terrain", "controller", "joint_map", "reflex"};
+const std::set<std::string> kSections{"plant", "terrain", "controller", "joint_map", "reflex", "faults"};
+const std::vector<std::string> kFaultTargets{"RF", "RH", "LF", "LH", "body_reflex"};
+
+double fault_number(const YAML::Node& n, const std::string& what) {
+  try {
+    const double v = n.as<double>();
+    if (!std::isfinite(v)) throw ParamError(what + " must be a finite number");
+    return v;
+  } catch (const YAML::Exception&) {
+    throw ParamError(what + " = '" + YAML::Dump(n) + "': expected a number");
+  }
+}
+
+// The `faults` list: each entry a map {at, kill, restart_after (optional)}. Relations with the run's duration
+// are checked by check_faults once everything is in.
+std::vector<Fault> load_faults(const YAML::Node& node, const std::string& source) {
+  std::vector<Fault> out;
+  if (!node || node.IsNull()) return out;
+  if (!node.IsSequence())
+    throw ParamError(source + ": faults must be a list, e.g. faults: [{at: 12.0, kill: RF, restart_after: 2.0}]");
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node f = node[i];
+    const std::string where = source + ": faults[" + std::to_string(i) + "]";
+    if (!f.IsMap()) throw ParamError(where + ": expected a map {at, kill, restart_after}");
+    Fault x;
+    bool has_at = false, has_kill = false;
+    for (const auto& kv : f) {
+      const std::string key = kv.first.as<std::string>();
+      if (key == "at") {
+        x.at = fault_number(kv.second, where + ".at");
+        has_at = true;
+      } else if (key == "restart_after") {
+        x.restart_after = fault_number(kv.second, where + ".restart_after");
+        if (x.restart_after <= 0) throw ParamError(where + ".restart_after must be > 0 (leave it out for no restart)");
+      } else if (key == "kill") {
+        x.kill = kv.second.as<std::string>();
+        has_kill = true;
+        if (std::find(kFaultTargets.begin(), kFaultTargets.end(), x.kill) == kFaultTargets.end())
+          throw ParamError(where + ".kill = '" + x.kill + "': expected one of RF, RH, LF, LH, body_reflex");
+      } else {
+        std::string msg = where + ": unknown key '" + key + "'";
+        const std::string near = closest_key(key, {"at", "kill", "restart_after"});
+        if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+        throw ParamError(msg);
+      }
+    }
+    if (!has_at || !has_kill) throw ParamError(where + ": needs both 'at' and 'kill'");
+    out.push_back(x);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const Fault& a, const Fault& b) { return a.at < b.at; });
+  return out;
+}
+
+void check_faults(const Scenario& s) {
+  for (std::size_t i = 0; i < s.faults.size(); ++i) {
+    const Fault& f = s.faults[i];
+    const std::string where = "faults (" + f.kill + " at " + format_number(f.at) + " s)";
+    if (f.at < 0 || f.at >= s.run.duration)
+      throw ParamError(where + ": 'at' must be within the run, 0 <= at < duration = " + format_number(s.run.duration));
+    if (f.restarts() && f.restart_at() >= s.run.duration)
+      throw ParamError(where + ": the restart at " + format_number(f.restart_at()) +
+                       " s falls after the run's end (duration = " + format_number(s.run.duration) + ")");
+    for (std::size_t j = 0; j < i; ++j) {
+      const Fault& e = s.faults[j];
+      if (e.kill == f.kill && (!e.restarts() || e.restart_at() > f.at))
+        throw ParamError(where + ": " + f.kill + " is not running then (killed at " + format_number(e.at) +
+                         " s" + (e.restarts() ? ", restarted at " + format_number(e.restart_at()) + " s" : "") + ")");
+    }
+  }
+}
+
+YAML::Node faults_to_yaml(const std::vector<Fault>& faults) {
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (const Fault& f : faults) {
+    YAML::Node n;
+    n["at"] = format_number(f.at);
+    n["kill"] = f.kill;
+    if (f.restarts()) n["restart_after"] = format_number(f.restart_after);
+    list.push_back(n);
+  }
+  return list;
+}
 
 // Finds `robot` as given (relative to the working directory), then beside the scenario file, then in the
 // project's robots folder.
@@ -53,6 +135,30 @@ YAML::Node load_yaml_file(const std::string& path) {
   }
 }
 
+// `over` laid on `under`: maps merge key by key, anything else (a number, a list such as faults) replaces.
+YAML::Node merged(const YAML::Node& under, const YAML::Node& over) {
+  if (!under || !under.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(under);
+  for (const auto& kv : over) {
+    const std::string key = kv.first.as<std::string>();
+    out[key] = merged(out[key], kv.second);
+  }
+  return out;
+}
+
+// A scenario file, over the scenario its `base:` key names (a path relative to the file), recursively.
+YAML::Node load_scenario_file(const std::string& path, int depth = 0) {
+  YAML::Node root = load_yaml_file(path);
+  if (!root.IsMap() || !root["base"]) return root;
+  if (depth > 8) throw ParamError(path + ": base: more than 8 levels (a cycle?)");
+  const fs::path base = fs::path(path).parent_path() / root["base"].as<std::string>();
+  if (!fs::is_regular_file(base))
+    throw ParamError(path + ": base = '" + root["base"].as<std::string>() + "': no such scenario file (" +
+                     base.string() + ")");
+  root.remove("base");
+  return merged(load_scenario_file(base.string(), depth + 1), root);
+}
+
 // The top-level keys of `root` over their defaults, every section at its defaults. Relations between
 // parameters are checked once everything is in.
 Scenario with_defaults(const YAML::Node& root, const std::string& source) {
@@ -72,6 +178,7 @@ void load_sections(Scenario& s, const YAML::Node& root, const std::string& sourc
   s.controller = controller_param_table().load_unchecked(root["controller"], source, s.controller);
   s.joint_map = joint_map_param_table().load_unchecked(root["joint_map"], source, s.joint_map);
   s.reflex = reflex_param_table().load_unchecked(root["reflex"], source, s.reflex);
+  if (root["faults"]) s.faults = load_faults(root["faults"], source);
 }
 
 // Relations between parameters, once every layer is in.
@@ -82,11 +189,14 @@ void check_all(const Scenario& s) {
   controller_param_table().check(s.controller);
   joint_map_param_table().check(s.joint_map);
   reflex_param_table().check(s.reflex);
+  check_faults(s);
 }
 
+// A run key (duration=5, robot=...): applied before the robot's file is read. The sections and the faults list
+// are applied after the files.
 bool is_top_level(const std::string& kv) {
   const auto dot = kv.find('.'), eq = kv.find('=');
-  return dot == std::string::npos || dot > eq;
+  return (dot == std::string::npos || dot > eq) && kv.compare(0, eq, "faults") != 0;
 }
 
 void apply_override(Scenario& s, const std::string& kv) {
@@ -101,13 +211,23 @@ void apply_override(Scenario& s, const std::string& kv) {
   if (head == "controller") return controller_param_table().set(s.controller, rest, value, src);
   if (head == "joint_map") return joint_map_param_table().set(s.joint_map, rest, value, src);
   if (head == "reflex") return reflex_param_table().set(s.reflex, rest, value, src);
+  if (key == "faults") {  // the whole list as YAML: --set 'faults=[{at: 5, kill: RF, restart_after: 1}]'
+    YAML::Node list;
+    try {
+      list = YAML::Load(value);
+    } catch (const YAML::Exception& e) {
+      throw ParamError(src + ": " + e.what());
+    }
+    s.faults = load_faults(list, src);
+    return;
+  }
   run_param_table().set(s.run, key, value, src);
 }
 
 }  // namespace
 
 Scenario Scenario::load(const std::string& path, const std::vector<std::string>& overrides) {
-  const YAML::Node root = load_yaml_file(path);
+  const YAML::Node root = load_scenario_file(path);
   refuse_unknown_top_level(root, path);
   Scenario s = with_defaults(root, path);
   // Overrides of top-level keys may change the robot, so apply them before reading the robot's file...
@@ -153,10 +273,13 @@ std::string Scenario::to_yaml() const {
   root["controller"] = controller_param_table().to_yaml(controller);
   root["joint_map"] = joint_map_param_table().to_yaml(joint_map);
   root["reflex"] = reflex_param_table().to_yaml(reflex);
+  root["faults"] = faults_to_yaml(faults);
   YAML::Emitter out;
   out << root;
   return std::string("# The scenario as resolved: every default filled in.\n") + out.c_str() + "\n";
 }
+
+std::string Fault::process() const { return kill == "body_reflex" ? kill : "leg_" + kill; }
 
 long Scenario::ticks() const { return std::lround(run.duration * run.control_rate); }
 

@@ -84,13 +84,13 @@ void CsvFile::write_raw(const std::string& text) {
   std::fflush(f_);
 }
 
-void EventLog::add(double t, const std::string& kind, const std::string& detail) {
+void EventLog::add(double t, const std::string& kind, const std::string& detail, std::int64_t wall_ns) {
   std::string d = detail;
   for (char& c : d)
     if (c == ',' || c == '\n') c = ';';
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6f", t);
-  file_.write_line(std::string(buf) + "," + kind + "," + d);
+  file_.write_line(std::string(buf) + "," + kind + "," + d + "," + std::to_string(wall_ns));
 }
 
 }  // namespace neuroloco

@@ -177,6 +177,20 @@ struct Learning {
   std::array<GammaStats, kLegs> running;       // over the whole running phase
 };
 
+// One fault of the run: what fault_analysis.hpp measures (definitions there).
+struct FaultResult {
+  std::string process;       // leg_RF, ..., body_reflex
+  double kill_t = kNaN;      // simulated time of fault_due
+  double lost_t = kNaN;      // of the loss event
+  double detection_ms = kNaN;
+  double restart_t = kNaN;   // of restart_due
+  double rejoin_t = kNaN;    // of the rejoin event
+  double segment_end_s = kNaN;  // the next kill, or the run's end
+  double recovery_s = kNaN;
+  bool recovered = false;
+  bool fell = false;
+};
+
 struct GaitSummary {
   AnalysisOptions options;
   bool has_drop = false;  // some tick is in the running phase
@@ -194,7 +208,11 @@ struct GaitSummary {
   Motion motion;
   Stability stability;
   Learning learning;
+  std::vector<FaultResult> faults;  // filled by analyze_faults (fault_analysis.hpp); empty without faults
 };
+
+// Whether the window [a, b] is stable (step 5 above) in an analysed run.
+bool window_stable(const GaitSummary& s, double a, double b);
 
 // Throws ParamError if the options are out of range.
 GaitSummary analyze(const Telemetry& tel, const AnalysisOptions& opt = default_analysis_options());

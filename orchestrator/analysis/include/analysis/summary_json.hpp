@@ -13,6 +13,8 @@
 //   stability: {max_abs_roll, max_abs_pitch, min_z_m, fell, fall_time_s, fall_cause}
 //   learning: {gamma_mean: {RF..}, gamma_min: {..}, gamma_max: {..}  (final window),
 //              running: {gamma_mean, gamma_min, gamma_max}  (whole running phase)}
+//   faults: [{process, kill_t, lost_t, detection_ms, restart_t, rejoin_t, recovery_s, recovered, fell}]
+//           (fault_analysis.hpp; [] for a run without faults)
 //   analysis: {drop_s, end_s, dt_s, ignored_trailing_lines, options: {every AnalysisOptions value}}
 #pragma once
 
@@ -26,8 +28,8 @@
 namespace neuroloco::analysis {
 
 // The top-level keys of summary.json that the analysis writes (and replaces whole on a merge).
-inline constexpr std::array<const char*, 5> kAnalysisSummaryKeys = {"gait", "motion", "stability", "learning",
-                                                                    "analysis"};
+inline constexpr std::array<const char*, 6> kAnalysisSummaryKeys = {"gait",     "motion", "stability",
+                                                                    "learning", "faults", "analysis"};
 
 // The sections above as one JSON object.
 Json summary_to_json(const GaitSummary& s);

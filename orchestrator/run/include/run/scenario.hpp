@@ -14,6 +14,18 @@
 
 namespace neuroloco {
 
+// A fault injected during a run: at simulated time `at` the process is killed (SIGKILL by the orchestrator;
+// `docker-compose kill` in containers, docker/fault.sh) and, when restart_after > 0, started afresh that much
+// simulated time later. The simulator announces both moments (events fault_due and restart_due) and, in
+// lockstep, holds the tick until the process is seen lost, and later back, so the run stays deterministic.
+struct Fault {
+  double at = 0;               // s of simulated time
+  std::string kill;            // RF, RH, LF, LH or body_reflex
+  double restart_after = -1;   // s of simulated time after `at`; < 0: not restarted
+  std::string process() const;  // the name its status and events use: leg_RF, ..., body_reflex
+  bool restarts() const { return restart_after > 0; }
+  double restart_at() const { return at + restart_after; }
+};
 
 struct Scenario {
   RunParams run;
@@ -22,6 +34,7 @@ struct Scenario {
   ControllerParams controller;
   JointMap joint_map;
   ReflexParams reflex;
+  std::vector<Fault> faults;  // key `faults: [{at: 12.0, kill: RF, restart_after: 2.0}, ...]`, in time order
 
   // Loads `path` and applies the overrides ("controller.MI=0.08", "duration=5"). The robot's parameter file
   // (the URDF's name with .yaml, if present) is read first, for its joint_map and plant sections. Throws

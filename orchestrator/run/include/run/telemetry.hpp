@@ -60,11 +60,11 @@ class CsvFile {
   std::FILE* f_ = nullptr;
 };
 
-// events.csv: t,kind,detail
+// events.csv: t,kind,detail,wall_ns (simulated time; CLOCK_REALTIME ns when it happened, see wall_ns())
 class EventLog {
  public:
-  explicit EventLog(const std::string& path) : file_(path, "t,kind,detail") {}
-  void add(double t, const std::string& kind, const std::string& detail);
+  explicit EventLog(const std::string& path) : file_(path, "t,kind,detail,wall_ns") {}
+  void add(double t, const std::string& kind, const std::string& detail, std::int64_t wall_ns);
 
  private:
   CsvFile file_;

@@ -1,0 +1,89 @@
+// The scenario's `faults` list and `base:` key: parsed, checked against the run, written back out, and
+// refused with a message that names what is wrong.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "run/scenario.hpp"
+
+namespace fs = std::filesystem;
+using namespace neuroloco;
+
+namespace {
+
+const std::string kFlat = std::string(NEUROLOCO_SOURCE_DIR) + "/scenarios/flat.yaml";
+
+// The message of the ParamError that loading with these overrides throws ("" if none).
+std::string refusal(const std::vector<std::string>& sets) {
+  try {
+    Scenario::load(kFlat, sets);
+  } catch (const ParamError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(ScenarioFaults, AreParsedSortedAndWrittenBack) {
+  const Scenario s =
+      Scenario::load(kFlat, {"faults=[{at: 12, kill: body_reflex}, {at: 6.5, kill: LH, restart_after: 1.5}]"});
+  ASSERT_EQ(s.faults.size(), 2u);
+  EXPECT_EQ(s.faults[0].kill, "LH");
+  EXPECT_EQ(s.faults[0].process(), "leg_LH");
+  EXPECT_DOUBLE_EQ(s.faults[0].restart_at(), 8.0);
+  EXPECT_EQ(s.faults[1].process(), "body_reflex");
+  EXPECT_FALSE(s.faults[1].restarts());
+  const Scenario back = Scenario::from_yaml(s.to_yaml(), "round trip");
+  ASSERT_EQ(back.faults.size(), 2u);
+  EXPECT_EQ(back.faults[0].kill, "LH");
+  EXPECT_DOUBLE_EQ(back.faults[0].at, 6.5);
+  EXPECT_DOUBLE_EQ(back.faults[0].restart_after, 1.5);
+  EXPECT_LT(back.faults[1].restart_after, 0);
+}
+
+TEST(ScenarioFaults, BadFaultsAreRefusedNamingTheProblem) {
+  EXPECT_NE(refusal({"faults=[{at: 5, kil: RF}]"}).find("did you mean 'kill'"), std::string::npos);
+  EXPECT_NE(refusal({"faults=[{at: 5, kill: RX}]"}).find("expected one of RF, RH, LF, LH, body_reflex"),
+            std::string::npos);
+  EXPECT_NE(refusal({"faults=[{kill: RF}]"}).find("needs both 'at' and 'kill'"), std::string::npos);
+  EXPECT_NE(refusal({"faults=[{at: 25, kill: RF}]"}).find("within the run"), std::string::npos);
+  EXPECT_NE(refusal({"faults=[{at: 19, kill: RF, restart_after: 2}]"}).find("after the run's end"),
+            std::string::npos);
+  EXPECT_NE(refusal({"faults=[{at: 5, kill: RF, restart_after: 0}]"}).find("must be > 0"), std::string::npos);
+  EXPECT_NE(refusal({"faults=[{at: 5, kill: RF, restart_after: 3}, {at: 7, kill: RF}]"}).find("is not running then"),
+            std::string::npos);
+  EXPECT_NE(refusal({"faults={at: 5}"}).find("must be a list"), std::string::npos);
+  EXPECT_NE(refusal({"faults=[{at: soon, kill: RF}]"}).find("expected a number"), std::string::npos);
+  // A kill at the very tick of the same process's restart is allowed (it is restarted, then killed again).
+  EXPECT_EQ(refusal({"faults=[{at: 5, kill: RF, restart_after: 1}, {at: 6, kill: RF}]"}), "");
+}
+
+TEST(ScenarioFaults, BaseScenarioIsInheritedAndOverridden) {
+  const Scenario flat = Scenario::load(kFlat);
+  const Scenario f = Scenario::load(std::string(NEUROLOCO_SOURCE_DIR) + "/scenarios/fault_leg.yaml");
+  EXPECT_EQ(f.run.name, "fault_leg");
+  EXPECT_DOUBLE_EQ(f.run.duration, 30.0);
+  EXPECT_DOUBLE_EQ(f.controller.MI, flat.controller.MI);  // from flat.yaml
+  EXPECT_DOUBLE_EQ(f.reflex.roll_gain, flat.reflex.roll_gain);
+  ASSERT_EQ(f.faults.size(), 1u);
+  EXPECT_EQ(f.faults[0].kill, "RF");
+  // --set replaces the inherited list as a whole.
+  const Scenario none = Scenario::load(std::string(NEUROLOCO_SOURCE_DIR) + "/scenarios/fault_leg.yaml", {"faults=[]"});
+  EXPECT_TRUE(none.faults.empty());
+
+  const fs::path dir = fs::path(::testing::TempDir()) / ("neuroloco_base_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "a.yaml") << "base: missing.yaml\n";
+  try {
+    Scenario::load((dir / "a.yaml").string());
+    ADD_FAILURE() << "a missing base was accepted";
+  } catch (const ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.yaml"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "b.yaml") << "base: b.yaml\n";
+  EXPECT_THROW(Scenario::load((dir / "b.yaml").string()), ParamError);  // a cycle
+  fs::remove_all(dir);
+}

@@ -1,0 +1,187 @@
+// Fault injection (issue 6): the orchestrator kills a process with SIGKILL when the simulator announces the
+// scenario's fault, and starts a fresh one at the restart. In lockstep the simulator holds the tick until the
+// loss (and later the rejoin) has been seen, so a fault run is as deterministic as a plain one: it must equal
+// the in-process run, which models the same fault. The survivors must not grow with repeated restarts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "system_helpers.hpp"
+
+using namespace neuroloco_test;
+
+namespace {
+
+// The value of "key": NUMBER|true|false|null in the first fault of summary.json (a small reader for a flat object).
+std::string first_fault_field(const std::string& summary, const std::string& key) {
+  const auto f = summary.find("\"faults\"");
+  if (f == std::string::npos) return "";
+  const auto k = summary.find("\"" + key + "\"", f);
+  if (k == std::string::npos) return "";
+  const auto colon = summary.find(':', k);
+  const auto end = summary.find_first_of(",\n}", colon);
+  std::string v = summary.substr(colon + 1, end - colon - 1);
+  v.erase(0, v.find_first_not_of(' '));
+  return v;
+}
+
+// Rows of events.csv as "t,kind,detail" (without the wall-clock column).
+std::vector<std::string> events_without_wall(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& row : rows_without_loop_us(dir + "/events.csv")) out.push_back(row);
+  return out;
+}
+
+// One column of telemetry.csv by header name.
+std::vector<std::string> column(const std::string& dir, const std::string& name) {
+  std::ifstream f(dir + "/telemetry.csv");
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
+  const auto idx = std::find(header.begin(), header.end(), name) - header.begin();
+  std::vector<std::string> out;
+  while (std::getline(f, line)) {
+    std::stringstream ls(line);
+    std::string c;
+    for (long i = 0; i <= idx && std::getline(ls, c, ','); ++i) {
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+void expect_same_run(const std::string& dds_dir, const std::string& inp_dir, std::size_t rows) {
+  const auto a = rows_without_loop_us(dds_dir + "/telemetry.csv");
+  const auto b = rows_without_loop_us(inp_dir + "/telemetry.csv");
+  ASSERT_EQ(a.size(), rows + 1);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "first difference at line " << i + 1;
+  EXPECT_EQ(events_without_wall(dds_dir), events_without_wall(inp_dir));
+}
+
+// Resources of a live process: open files, threads, and mappings of /dev/shm.
+struct Footprint {
+  long fds = -1, threads = -1, shm_maps = -1;
+};
+Footprint footprint(pid_t pid) {
+  Footprint f;
+  const fs::path proc = "/proc/" + std::to_string(pid);
+  std::error_code ec;
+  f.fds = 0;
+  for (auto it = fs::directory_iterator(proc / "fd", ec); !ec && it != fs::directory_iterator(); it.increment(ec)) ++f.fds;
+  std::istringstream st(slurp((proc / "status").string()));
+  for (std::string line; std::getline(st, line);)
+    if (line.rfind("Threads:", 0) == 0) f.threads = std::stol(line.substr(8));
+  std::istringstream maps(slurp((proc / "maps").string()));
+  f.shm_maps = 0;
+  for (std::string line; std::getline(maps, line);) f.shm_maps += line.find("/dev/shm/") != std::string::npos;
+  return f;
+}
+
+}  // namespace
+
+// A leg killed mid-run and restarted: seen lost, held, back from its initial state, the same run as in-process.
+TEST(Faults, KilledAndRestartedLegRunEqualsInProcessRun) {
+  const std::vector<std::string> sets{"duration=9", "hold_until=2", "faults=[{at: 4.0, kill: RF, restart_after: 1.0}]"};
+  const std::string dds_dir = fresh_dir("fault_dds"), inp_dir = fresh_dir("fault_inproc");
+  std::string log;
+  ASSERT_EQ(run(orchestrator_run("dds", dds_dir, test_domain(11), sets), &log), 0) << log;
+  ASSERT_EQ(run(orchestrator_run("inprocess", inp_dir, test_domain(11), sets), &log), 0) << log;
+  expect_same_run(dds_dir, inp_dir, 9 * 60);
+
+  const auto ev = events_without_wall(dds_dir);
+  const std::vector<std::string> faults(ev.end() - 4, ev.end());
+  EXPECT_EQ(faults, (std::vector<std::string>{"4.000000,fault_due,leg_RF", "4.000000,leg_lost,RF",
+                                              "5.000000,restart_due,leg_RF", "5.000000,leg_rejoined,RF"}));
+  const auto inj = rows_without_loop_us(dds_dir + "/injections.csv");  // without the process column
+  ASSERT_EQ(inj.size(), 3u) << slurp(dds_dir + "/injections.csv");
+  EXPECT_NE(inj[1].find(",kill"), std::string::npos);
+  EXPECT_NE(inj[2].find(",restart"), std::string::npos);
+  // The leg is counted out from the tick of its kill to the tick before its restart.
+  const auto alive = column(dds_dir, "RF_alive");
+  ASSERT_EQ(alive.size(), 9u * 60u);
+  EXPECT_EQ(alive[239], "1");
+  EXPECT_EQ(alive[240], "0");
+  EXPECT_EQ(alive[299], "0");
+  EXPECT_EQ(alive[300], "1");
+  // The analysis measured the detection: at least the 200 ms lease; what it is on a quiet machine is a
+  // benchmark figure (docs/distributed.md), not a timed assertion.
+  const std::string summary = slurp(dds_dir + "/summary.json");
+  const std::string detection = first_fault_field(summary, "detection_ms");
+  ASSERT_FALSE(detection.empty() || detection == "null") << summary;
+  EXPECT_GE(std::stod(detection), 150.0);
+  EXPECT_EQ(first_fault_field(summary, "process"), "\"leg_RF\"");
+  std::cout << "RF kill seen lost after " << detection << " ms\n";
+}
+
+// Killing the body reflex does not stop the run: the legs go on without reflex input, as in-process.
+TEST(Faults, KilledBodyReflexDoesNotStopTheRun) {
+  const std::vector<std::string> sets{"duration=6", "hold_until=2", "faults=[{at: 3.0, kill: body_reflex}]"};
+  const std::string dds_dir = fresh_dir("reflex_dds"), inp_dir = fresh_dir("reflex_inproc");
+  std::string log;
+  ASSERT_EQ(run(orchestrator_run("dds", dds_dir, test_domain(12), sets), &log), 0) << log;
+  ASSERT_EQ(run(orchestrator_run("inprocess", inp_dir, test_domain(12), sets), &log), 0) << log;
+  expect_same_run(dds_dir, inp_dir, 6 * 60);
+  EXPECT_NE(slurp(dds_dir + "/events.csv").find("3.000000,reflex_lost,body_reflex"), std::string::npos);
+  // From the tick after the kill no leg has reflex input.
+  for (const char* leg : {"RF", "RH", "LF", "LH"}) {
+    const auto knee = column(dds_dir, std::string(leg) + "_rfx3");
+    ASSERT_EQ(knee.size(), 6u * 60u) << leg;
+    for (std::size_t n = 181; n < knee.size(); ++n) ASSERT_EQ(std::stod(knee[n]), 0.0) << leg << " tick " << n;
+  }
+}
+
+// Twenty kills and restarts of one leg in one run: every one is seen and rejoins, and the survivors' open
+// files, threads and shared-memory mappings do not grow.
+TEST(Faults, TwentyRestartsLeaveNoGrowthInTheSurvivors) {
+  std::string faults = "faults=[";
+  for (int k = 0; k < 20; ++k)
+    faults += (k ? "," : "") + std::string("{at: ") + std::to_string(2.5 + 0.5 * k) + ", kill: RF, restart_after: 0.25}";
+  faults += "]";
+  const std::string dir = fresh_dir("restarts");
+  const Proc orch = start(orchestrator_run("dds", dir, test_domain(13), {"duration=13", "hold_until=1", faults}),
+                          ::testing::TempDir() + "/restarts.txt");
+  const char* survivors[] = {"simulator", "body_reflex", "--leg RH", "--leg LF", "--leg LH"};
+  std::map<std::string, Footprint> first, last;
+  auto rejoins = [&] {
+    const std::string ev = slurp(dir + "/events.csv");
+    long n = 0;
+    for (auto p = ev.find("leg_rejoined,RF"); p != std::string::npos; p = ev.find("leg_rejoined,RF", p + 1)) ++n;
+    return n;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + 180s;
+  int st = -1;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (waitpid(orch.pid, &st, WNOHANG) == orch.pid) break;
+    st = -1;
+    const long n = rejoins();
+    for (const char* s : survivors) {
+      const pid_t pid = child_with(orch.pid, s);
+      if (pid <= 0) continue;
+      const Footprint f = footprint(pid);
+      if (f.threads < 0) continue;  // it has just left
+      // Just after the 2nd rejoin (discovery caches are warm) and just after the 20th: the same moment of a restart.
+      if (n >= 2 && !first.count(s)) first[s] = f;
+      if (n >= 20 && !last.count(s)) last[s] = f;
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  if (st == -1) kill_group(orch);
+  ASSERT_NE(st, -1) << "the run did not end: " << slurp(orch.out);
+  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << slurp(orch.out);
+  EXPECT_EQ(rejoins(), 20) << slurp(dir + "/events.csv");
+  EXPECT_EQ(slurp(dir + "/events.csv").find("fault_timeout"), std::string::npos);
+  for (const char* s : survivors) {
+    ASSERT_TRUE(first.count(s) && last.count(s)) << s << ": not sampled";
+    EXPECT_LE(last[s].fds, first[s].fds) << s;
+    EXPECT_LE(last[s].threads, first[s].threads) << s;
+    EXPECT_LE(last[s].shm_maps, first[s].shm_maps) << s;
+    std::cout << s << ": fds " << first[s].fds << " -> " << last[s].fds << ", threads " << first[s].threads << " -> "
+              << last[s].threads << ", /dev/shm maps " << first[s].shm_maps << " -> " << last[s].shm_maps << "\n";
+  }
+}
