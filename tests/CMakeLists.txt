@@ -13,6 +13,11 @@ neuroloco_test(test_common
   SOURCES common/test_params.cpp common/test_vrn.cpp
   LIBS neuroloco_common)
 
+# The impaired transport: its parser and schedule, and two DDS participants of one process (domain 187).
+neuroloco_test(test_impaired_transport
+  SOURCES common/test_impaired_transport.cpp
+  LIBS neuroloco_dds)
+
 add_subdirectory(simulator)
 
 neuroloco_test(test_leg_controller

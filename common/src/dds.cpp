@@ -1,6 +1,7 @@
 #include "common/dds.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <unistd.h>
@@ -10,6 +11,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include "common/impaired_transport.hpp"
 #include "common/legs.hpp"
 
 namespace neuroloco::dds {
@@ -96,12 +98,32 @@ Node::Node(const std::string& name, int domain, Transport transport) : name_(nam
   pq.wire_protocol().builtin.discovery_config.leaseDuration = duration(std::chrono::milliseconds(2000));
   pq.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
       duration(std::chrono::milliseconds(500));
-  if (transport != Transport::kDefault) {
+  // An explicit transport wins; with kDefault, NEUROLOCO_TRANSPORT may choose (default, shm, udp or impaired).
+  std::string choice = transport == Transport::kShm ? "shm" : transport == Transport::kUdp ? "udp" : "default";
+  if (transport == Transport::kDefault) {
+    const char* env = std::getenv("NEUROLOCO_TRANSPORT");
+    if (env && *env) choice = env;
+  }
+  if (choice == "shm" || choice == "udp" || choice == "impaired") {
     pq.transport().use_builtin_transports = false;
-    if (transport == Transport::kShm)
+    if (choice == "shm") {
       pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
-    else
+    } else if (choice == "udp") {
       pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+    } else {
+      // UDPv4 whose outgoing datagrams are delayed and dropped by a seeded schedule (impaired_transport.hpp).
+      const char* spec = std::getenv("NEUROLOCO_IMPAIR");
+      Impairment imp;
+      try {
+        imp = parse_impairment(spec ? spec : "");
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(std::string("NEUROLOCO_IMPAIR='") + (spec ? spec : "") + "': " + e.what());
+      }
+      pq.transport().user_transports.push_back(std::make_shared<ImpairedTransportDescriptor>(imp));
+      std::fprintf(stderr, "%s: impaired UDPv4 transport (%s)\n", name.c_str(), to_string(imp).c_str());
+    }
+  } else if (choice != "default") {
+    throw std::runtime_error("NEUROLOCO_TRANSPORT='" + choice + "' is not one of: default, shm, udp, impaired");
   }
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq);
   if (!participant_) throw std::runtime_error(name + ": cannot create a DDS participant on domain " + std::to_string(domain));
