@@ -189,6 +189,12 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
 
   const std::uint64_t run = fresh_run_id();
   rec.send(run, msg::CONTROL_START, s.to_yaml());
+  // However the run ends, its processes are told (attached, nobody else would stop them).
+  struct StopOnExit {
+    Recorder& rec;
+    std::uint64_t run;
+    ~StopOnExit() { rec.send(run, msg::CONTROL_STOP, ""); }
+  } stop_on_exit{rec, run};
   out.timing.startup_s = seconds_since(t0);
   const auto t_run = Clock::now();
   const long ticks = s.ticks();
@@ -247,7 +253,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   if (out.timing.wall_s <= 0) out.timing.wall_s = seconds_since(t_run);
 
   // The end: every process leaves on STOP; any that does not is terminated.
-  rec.send(run, msg::CONTROL_STOP, "");
+  rec.send(run, msg::CONTROL_STOP, "");  // (sent again on the way out: harmless, a process is gone or ignores it)
   if (o.attach) return end_attached(rec, run, out);
   const auto t_stop = Clock::now();
   while (seconds_since(t_stop) < 3.0) {
