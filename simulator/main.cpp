@@ -171,8 +171,9 @@ class SimulatorProcess {
         event(sensors.t, "drop", "the trunk is released");
       }
       run_faults(sensors.t, n, lockstep, alive, *plant, limp);
+      const auto t_pub = Clock::now();  // the round trip includes the fan-out
       publish_sensors(sensors, tick);
-      const auto t_pub = Clock::now();
+      latency_.fill(LegLatency{});
 
       // Collect the commands of tick n. In lockstep a live leg that has not answered within kResendAfter is sent
       // its sensors again (a leg that has just joined, or a sample lost); it answers a repeat without stepping.
@@ -212,7 +213,8 @@ class SimulatorProcess {
         if (alive[i] && !got[i]) ++late;  // realtime: the newest command it has is used instead
 
       const double loop_us = std::chrono::duration<double, std::micro>(t_all - t_pub).count();
-      const TelemetryRecord rec = make_record(n, sensors, alive, reports, loop_us);
+      TelemetryRecord rec = make_record(n, sensors, alive, reports, loop_us);
+      for (std::size_t i = 0; i < kLegCount; ++i) rec.legs[i].latency = latency_[i];
       msg::TelemetryRow row = to_msg(rec, run_);
       telemetry_->write(&row);
       sensors = plant->step(set);
@@ -278,6 +280,10 @@ class SimulatorProcess {
         if (c.run() != run_ || c.tick() > tick) continue;
         if (c.tick() == tick && !got[i]) {
           got[i] = true;
+          const double us = 1e-3;
+          latency_[i] = {static_cast<double>(c.recv_ns() - last_sensor_[i].stamp_ns()) * us,
+                         static_cast<double>(c.send_ns() - c.recv_ns()) * us,
+                         static_cast<double>(monotonic_ns() - c.send_ns()) * us};
           if (tick > 0 && c.reflex_tick() != static_cast<std::int32_t>(tick) - 1) ++reflex_missed_;
         }
         for (std::size_t j = 0; j < 3; ++j) set[i].q[j] = c.q_cmd()[j];
@@ -363,6 +369,7 @@ class SimulatorProcess {
   std::uint64_t run_ = 0;
   std::array<msg::LegSensor, kLegCount> last_sensor_{};  // this tick's samples, for a resend
   msg::BodyState last_body_;
+  std::array<LegLatency, kLegCount> latency_{};  // of this tick's commands
   bool reflex_alive_ = false;
   long reflex_tick_ = -1;  // the newest tick the body reflex has answered (seen on reflex/LH)
   std::vector<Fault> faults_;  // the scenario's, in time order

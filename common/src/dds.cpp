@@ -140,6 +140,12 @@ Node::~Node() {
   if (!participant_) return;
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  // What an impaired transport did, for the run's logs (tests read the loss from them).
+  const ImpairmentCounts c = impairment_totals().counts();
+  if (c.sent > 0)
+    std::fprintf(stderr, "%s: impaired transport: sent %llu, dropped %llu, delayed %llu\n", name_.c_str(),
+                 static_cast<unsigned long long>(c.sent), static_cast<unsigned long long>(c.dropped),
+                 static_cast<unsigned long long>(c.delayed));
 }
 
 fdds::Topic* Node::make_topic(const std::string& name, fdds::TypeSupport& type) {

@@ -19,6 +19,10 @@ const ParamTable<RunParams>& run_param_table() {
                            "a lost leg's servos hold the last set points, or go limp"),
           Param<R>::choice("cpg_start", &R::cpg_start, {"in_phase", "random"},
                            "every CPG starts in the same state, or each at a phase drawn from the seed"),
+          Param<R>::text("impair", &R::impair, "",
+                         "impaired links between the legs and the simulator (DDS runs): outgoing UDP datagrams of the "
+                         "four legs and the simulator delayed and dropped, e.g. delay_ms=5,jitter_ms=1,loss=0.01,seed=1 "
+                         "('' : none; docs/distributed.md, Impaired links)"),
       },
       [](const R& r) {
         if (r.hold_until >= r.duration)

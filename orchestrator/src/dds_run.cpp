@@ -14,6 +14,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "common/dds.hpp"
+#include "common/impaired_transport.hpp"
 #include "common/legs.hpp"
 #include "common/process.hpp"
 #include "orchestrator/children.hpp"
@@ -120,10 +121,23 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   // 5th restart over shared memory, and passed 20 of 20 over UDP; upstream issues 5053 and 5469).
   std::vector<std::string> env;
   if (!s.faults.empty() && !std::getenv("NEUROLOCO_TRANSPORT")) env.push_back("NEUROLOCO_TRANSPORT=udp");
+  // Impaired links (scenario key impair): both ends of every leg's link, the legs and the simulator, send through
+  // the impaired transport; the body reflex and the recorder do not.
+  std::vector<std::string> impaired_env = env;
+  if (!s.run.impair.empty()) {
+    try {
+      (void)dds::parse_impairment(s.run.impair);
+    } catch (const std::invalid_argument& e) {
+      out.failure = "impair = '" + s.run.impair + "': " + e.what();
+      return out;
+    }
+    impaired_env = {"NEUROLOCO_TRANSPORT=impaired", "NEUROLOCO_IMPAIR=" + s.run.impair};
+  }
   auto start = [&](const std::string& name) {
     const int k = ++starts[name];
     const std::string log = name + (k == 1 ? "" : "." + std::to_string(k)) + ".log";
-    children.push_back(spawn(name, argv_of.at(name), (logs / log).string(), env));
+    const bool impaired = name != "body_reflex";
+    children.push_back(spawn(name, argv_of.at(name), (logs / log).string(), impaired ? impaired_env : env));
   };
   auto fail = [&](const std::string& why) {  // the guard stops the children on the way out
     out.failure = why;

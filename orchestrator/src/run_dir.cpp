@@ -51,6 +51,8 @@ RunDirectory::RunDirectory(const std::string& dir, const Scenario& s, const std:
       telemetry_((fs::path(dir) / "telemetry.csv").string(), telemetry_header()),
       events_((fs::path(dir) / "events.csv").string()),
       injections_((fs::path(dir) / "injections.csv").string(), "wall_ns,action,process") {
+  if (mode == "dds")
+    latency_ = CsvFile((fs::path(dir) / "latency.csv").string(), "tick,leg,to_leg_us,compute_us,to_sim_us,loop_us");
   std::ofstream(fs::path(dir) / "scenario.yaml") << s.to_yaml();
   loop_us_.reserve(static_cast<std::size_t>(s.ticks()));
   line_.reserve(4096);
@@ -61,7 +63,19 @@ void RunDirectory::add_row(const TelemetryRecord& r) {
   append_csv_row(line_, r);
   telemetry_.write_raw(line_);
   ++rows_;
-  if (mode_ == "dds") loop_us_.push_back(r.loop_us);
+  if (mode_ != "dds") return;
+  loop_us_.push_back(r.loop_us);
+  for (std::size_t i = 0; i < kLegCount; ++i) {
+    const LegLatency& l = r.legs[i].latency;
+    if (!std::isfinite(l.to_leg_us)) continue;  // the leg did not answer this tick
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%ld,%s,%.1f,%.1f,%.1f,%.1f", r.tick, leg_name(static_cast<int>(i)), l.to_leg_us,
+                  l.compute_us, l.to_sim_us, r.loop_us);
+    latency_.write_line(buf);
+    latency_us_[0].push_back(l.to_leg_us);
+    latency_us_[1].push_back(l.compute_us);
+    latency_us_[2].push_back(l.to_sim_us);
+  }
 }
 
 void RunDirectory::add_event(double t, const std::string& kind, const std::string& detail, std::int64_t wall_ns) {
@@ -91,6 +105,19 @@ void RunDirectory::finish(const RunOutcome& o) {
   timing.set("loop_us_p90", percentile(loop_us_, 90));
   timing.set("loop_us_p99", percentile(loop_us_, 99));
   timing.set("loop_us_max", loop_us_.empty() ? std::nan("") : *std::max_element(loop_us_.begin(), loop_us_.end()));
+  // Where a tick's time goes (latency.csv): percentiles over every leg command of the run.
+  if (mode_ == "dds") {
+    Json lat = Json::object();
+    const char* names[] = {"to_leg_us", "compute_us", "to_sim_us"};
+    for (std::size_t k = 0; k < 3; ++k) {
+      Json p = Json::object();
+      for (double q : {50.0, 90.0, 99.0}) p.set("p" + std::to_string(static_cast<int>(q)), percentile(latency_us_[k], q));
+      p.set("max", latency_us_[k].empty() ? std::nan("")
+                                           : *std::max_element(latency_us_[k].begin(), latency_us_[k].end()));
+      lat.set(names[k], p);
+    }
+    timing.set("latency", lat);
+  }
   timing.set("late_commands", o.late_commands);
   timing.set("overruns", o.overruns);
   timing.set("sensor_resends", o.resends);

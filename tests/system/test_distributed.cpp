@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -54,6 +57,95 @@ TEST(Distributed, LockstepDdsRunEqualsInProcessRun) {
   for (const char* k : {"\"wall_s\"", "\"rtf\"", "\"startup_s\"", "\"loop_us_p50\"", "\"loop_us_p99\"",
                         "\"late_commands\"", "\"distance_m\"", "\"max_abs_roll\"", "\"max_abs_pitch\"", "\"gamma_mean\""})
     EXPECT_NE(summary.find(k), std::string::npos) << k;
+}
+
+// The latency instrumentation of a DDS run is sane: every tick has one sample per leg, no time is negative, and
+// a leg's three parts (to the leg, its computation, back) fit in the tick's round trip.
+TEST(Distributed, LatencyOfEveryTickIsRecordedAndAddsUp) {
+  const std::string dir = fresh_dir("latency");
+  std::string log;
+  ASSERT_EQ(run(orchestrator_run("dds", dir, test_domain(7), {"duration=3", "hold_until=1"}), &log), 0) << log;
+  std::ifstream f(dir + "/latency.csv");
+  std::string line;
+  std::getline(f, line);
+  ASSERT_EQ(line, "tick,leg,to_leg_us,compute_us,to_sim_us,loop_us");
+  std::map<long, std::set<std::string>> legs_of_tick;
+  long rows = 0;
+  while (std::getline(f, line)) {
+    std::stringstream ls(line);
+    std::string tick, leg, a, b, c, loop;
+    std::getline(ls, tick, ',');
+    std::getline(ls, leg, ',');
+    std::getline(ls, a, ',');
+    std::getline(ls, b, ',');
+    std::getline(ls, c, ',');
+    std::getline(ls, loop, ',');
+    const double to_leg = std::stod(a), compute = std::stod(b), to_sim = std::stod(c), total = std::stod(loop);
+    EXPECT_GE(to_leg, 0) << line;
+    EXPECT_GE(compute, 0) << line;
+    EXPECT_GE(to_sim, 0) << line;
+    EXPECT_LE(to_leg + compute + to_sim, total + 0.2) << line;  // each printed to 0.1 us
+    legs_of_tick[std::stol(tick)].insert(leg);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 3 * 60 * 4);
+  ASSERT_EQ(legs_of_tick.size(), 180u);
+  for (const auto& [tick, legs] : legs_of_tick) EXPECT_EQ(legs.size(), 4u) << "tick " << tick;
+  const std::string summary = slurp(dir + "/summary.json");
+  for (const char* k : {"\"latency\"", "\"to_leg_us\"", "\"compute_us\"", "\"to_sim_us\""})
+    EXPECT_NE(summary.find(k), std::string::npos) << k;
+}
+
+// A number after `key` in a JSON text (the first occurrence after `after`), NaN if absent.
+double json_number(const std::string& text, const std::string& key, const std::string& after = "") {
+  const auto from = after.empty() ? 0 : text.find("\"" + after + "\"");
+  const auto k = text.find("\"" + key + "\"", from == std::string::npos ? 0 : from);
+  if (k == std::string::npos) return std::nan("");
+  return std::strtod(text.c_str() + text.find(':', k) + 1, nullptr);
+}
+
+// Impaired links (scenario key impair): the round trip grows by twice the one-way delay, the transports drop
+// the configured share of datagrams, and the run still completes with its figures.
+TEST(Distributed, ImpairedRunHasTheConfiguredDelayAndLoss) {
+  const double delay_ms = 4, loss = 0.05;
+  const std::string plain = fresh_dir("plain"), impaired = fresh_dir("impaired");
+  const std::vector<std::string> sets{"duration=3", "hold_until=1"};
+  std::vector<std::string> with = sets;
+  with.push_back("impair=delay_ms=4,loss=0.05,seed=7");
+  std::string log;
+  ASSERT_EQ(run(orchestrator_run("dds", plain, test_domain(8), sets), &log), 0) << log;
+  auto argv = orchestrator_run("dds", impaired, test_domain(8), with);
+  argv.erase(std::find(argv.begin(), argv.end(), "--no-figures"));
+  ASSERT_EQ(run(argv, &log), 0) << log;
+  EXPECT_EQ(rows_without_loop_us(impaired + "/telemetry.csv").size(), 3u * 60u + 1u);
+  EXPECT_TRUE(fs::exists(impaired + "/figures")) << log;
+  bool png = false;
+  for (const auto& e : fs::directory_iterator(impaired + "/figures")) png = png || e.path().extension() == ".png";
+  EXPECT_TRUE(png) << "no figure in " << impaired << "/figures";
+
+  const double p50_plain = json_number(slurp(plain + "/summary.json"), "loop_us_p50");
+  const double p50_imp = json_number(slurp(impaired + "/summary.json"), "loop_us_p50");
+  std::cout << "loop_us p50: " << p50_plain << " plain, " << p50_imp << " impaired\n";
+  // At least the two one-way delays (a physical bound); the loose upper bound only catches a runaway.
+  EXPECT_GE(p50_imp - p50_plain, 2 * delay_ms * 1000 * 0.95);
+  EXPECT_LE(p50_imp - p50_plain, 2 * delay_ms * 1000 + 50000);
+
+  // The impaired processes' own counts, from their logs: the loss matches the configured rate.
+  double sent = 0, dropped = 0;
+  for (const char* p : {"simulator", "leg_RF", "leg_RH", "leg_LF", "leg_LH"}) {
+    const std::string text = slurp(impaired + "/logs/" + p + ".log");
+    const auto at = text.find("impaired transport: sent ");
+    ASSERT_NE(at, std::string::npos) << p << ": " << text;
+    unsigned long long s = 0, d = 0;
+    ASSERT_EQ(std::sscanf(text.c_str() + at, "impaired transport: sent %llu, dropped %llu", &s, &d), 2) << text;
+    sent += static_cast<double>(s);
+    dropped += static_cast<double>(d);
+  }
+  const double sigma = std::sqrt(loss * (1 - loss) / sent);
+  std::cout << "datagrams sent " << sent << ", dropped " << dropped / sent << "\n";
+  ASSERT_GT(sent, 1000);
+  EXPECT_NEAR(dropped / sent, loss, 4.5 * sigma);
+  EXPECT_EQ(slurp(plain + "/logs/simulator.log").find("impaired"), std::string::npos);
 }
 
 // Bad scenarios are refused before any process starts, naming the key and what is allowed.

@@ -20,6 +20,7 @@ struct RunParams {
   std::string timing;           // lockstep | realtime
   std::string lost_leg_policy;  // hold | limp
   std::string cpg_start;        // in_phase (the paper's) | random (each leg's phase from the seed)
+  std::string impair;           // NEUROLOCO_IMPAIR spec of the legs' and simulator's processes; "" for none
 };
 const ParamTable<RunParams>& run_param_table();  // section "": the top-level keys
 

@@ -2,6 +2,7 @@
 // goes, summary.json and figures/ at the end.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -46,6 +47,8 @@ class RunDirectory {
   CsvFile telemetry_;
   EventLog events_;
   CsvFile injections_;
+  CsvFile latency_;  // DDS runs: latency.csv, one row per leg command of each tick
+  std::array<std::vector<double>, 3> latency_us_;  // to_leg, compute, to_sim over every command
   std::string line_;
   long rows_ = 0;
   std::vector<double> loop_us_;

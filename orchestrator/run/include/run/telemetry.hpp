@@ -4,8 +4,11 @@
 #pragma once
 
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "common/legs.hpp"
 #include "simulator/plant.hpp"
@@ -19,11 +22,18 @@ struct LegReport {
   double rfx2 = 0, rfx3 = 0;  // reflex commands used this tick
 };
 
+// Where a DDS tick's time goes for one leg (latency.csv; not in telemetry.csv, which must equal the in-process
+// run's). NaN when the leg did not answer the tick, and in an in-process run.
+struct LegLatency {
+  double to_leg_us = std::nan(""), compute_us = std::nan(""), to_sim_us = std::nan("");
+};
+
 struct LegRecord {
   bool alive = false, contact = false;
   double grf = 0, fz = 0;
   LegReport report;
   std::array<double, 3> q{};
+  LegLatency latency;
 };
 
 struct TelemetryRecord {
@@ -51,6 +61,11 @@ class CsvFile {
   ~CsvFile();
   CsvFile(const CsvFile&) = delete;
   CsvFile& operator=(const CsvFile&) = delete;
+  CsvFile& operator=(CsvFile&& o) noexcept {
+    std::swap(path_, o.path_);
+    std::swap(f_, o.f_);
+    return *this;
+  }
   void write_line(const std::string& line);  // line without its newline
   void write_raw(const std::string& text);   // already newline-terminated rows
   const std::string& path() const { return path_; }
