@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -146,6 +147,54 @@ TEST(Distributed, ImpairedRunHasTheConfiguredDelayAndLoss) {
   ASSERT_GT(sent, 1000);
   EXPECT_NEAR(dropped / sent, loss, 4.5 * sigma);
   EXPECT_EQ(slurp(plain + "/logs/simulator.log").find("impaired"), std::string::npos);
+}
+
+// The run does not depend on the order and timing in which its processes start: the six are started by hand in
+// a shuffled order, up to 2 s apart, and an attached orchestrator (as in docker-compose) records the same run
+// as the in-process one, value for value.
+TEST(Distributed, StaggeredStartsInAnyOrderGiveTheSameRun) {
+  const std::vector<std::string> sets{"duration=4", "hold_until=1"};
+  const std::string inp = fresh_dir("stagger_inproc");
+  std::string log;
+  ASSERT_EQ(run(orchestrator_run("inprocess", inp, test_domain(9), sets), &log), 0) << log;
+  const auto reference = rows_without_loop_us(inp + "/telemetry.csv");
+  std::mt19937 rng(20261213);
+  for (int trial = 0; trial < 2; ++trial) {
+    const int domain = test_domain(9 + trial);
+    std::vector<std::vector<std::string>> procs{{kBin + "/simulator"}, {kBin + "/body_reflex"}};
+    for (const char* leg : {"RF", "RH", "LF", "LH"}) procs.push_back({kBin + "/leg_controller", "--leg", leg});
+    std::shuffle(procs.begin(), procs.end(), rng);
+    const std::string dir = fresh_dir("stagger_" + std::to_string(trial));
+    auto argv = orchestrator_run("dds", dir, domain, sets);
+    argv.push_back("--attach");
+    std::vector<Proc> started;
+    // The orchestrator first or last, at random: it waits for the others either way.
+    const bool orchestrator_first = rng() % 2 == 0;
+    Proc orch;
+    if (orchestrator_first) orch = start(argv, ::testing::TempDir() + "/stagger_orch.txt");
+    std::string order;
+    for (auto& p : procs) {
+      const int delay_ms = static_cast<int>(rng() % 700);  // 5 gaps: up to ~2 s from the first to the last
+      std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+      p.insert(p.end(), {"--domain", std::to_string(domain)});
+      started.push_back(start(p, ::testing::TempDir() + "/stagger_" + std::to_string(started.size()) + ".txt"));
+      order += fs::path(p[0]).filename().string() + (p.size() > 3 ? " " + p[2] : "") + " +" +
+               std::to_string(delay_ms) + "ms, ";
+    }
+    if (!orchestrator_first) orch = start(argv, ::testing::TempDir() + "/stagger_orch.txt");
+    const int st = wait_exit(orch, std::chrono::seconds(120));
+    if (st == -1) kill_group(orch);
+    for (const auto& p : started) {  // they leave on the run's STOP
+      const int pst = wait_exit(p, std::chrono::seconds(10));
+      EXPECT_TRUE(pst != -1 && WIFEXITED(pst) && WEXITSTATUS(pst) == 0) << p.out << ": " << slurp(p.out);
+      if (pst == -1) kill_group(p);
+    }
+    ASSERT_TRUE(st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0) << order << slurp(orch.out);
+    const auto rows = rows_without_loop_us(dir + "/telemetry.csv");
+    ASSERT_EQ(rows.size(), reference.size()) << order;
+    for (std::size_t i = 0; i < rows.size(); ++i) ASSERT_EQ(rows[i], reference[i]) << order << "line " << i + 1;
+    std::cout << "start order: " << order << (orchestrator_first ? "orchestrator first" : "orchestrator last") << "\n";
+  }
 }
 
 // Bad scenarios are refused before any process starts, naming the key and what is allowed.
