@@ -13,6 +13,12 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
+#include <csignal>
+#include <sstream>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+
+#include "analysis/json.hpp"
 
 #include "common/dds.hpp"
 #include "common/process.hpp"
@@ -69,6 +75,7 @@ struct RunOptions {
   int domain = -1;
   bool report = true;
   bool attach = false;
+  bool quiet = false;  // no headline (benchmarks print their own)
   double discovery_timeout = 20.0;
 };
 
@@ -115,7 +122,7 @@ int run_command(const RunOptions& o) {
     }
     progress.done();
     rd.finish(outcome);
-    std::cout << "orchestrator: run directory " << dir << "\n";
+    if (!o.quiet) std::cout << "orchestrator: run directory " << dir << "\n";
     if (o.report) rd.draw_figures(bin_dir().string());
     if (!outcome.completed) {
       std::cerr << "orchestrator: the run did not complete: " << outcome.failure << "\n";
@@ -125,11 +132,80 @@ int run_command(const RunOptions& o) {
       std::cerr << "orchestrator: the analysis of " << dir << " failed: " << rd.analysis_error() << "\n";
       return 1;
     }
-    std::cout << rd.headline() << "\n";
+    if (!o.quiet) std::cout << rd.headline() << "\n";
   } catch (const std::exception& e) {
     std::cerr << "orchestrator: " << e.what() << "\n";
     return 1;
   }
+  return 0;
+}
+
+// `orchestrator bench rate`: the highest control rate at which a realtime run of the flat scenario has no late
+// command. The rate starts at `start` Hz and doubles until a run has late commands, then the interval between the
+// last clean rate and the first late one is halved `steps` times. With `load`, a competing process keeps one core
+// busy throughout (a spinning child, killed at the end).
+int bench_rate(double duration, double start, int steps, bool load) {
+  pid_t spinner = -1;
+  if (load) {
+    spinner = ::fork();
+    if (spinner == 0) {
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      for (volatile unsigned long i = 0;; i = i + 1) {
+      }
+    }
+  }
+  char tmpl[] = "/tmp/neuroloco_rate_XXXXXX";
+  const char* tmp = mkdtemp(tmpl);
+  if (!tmp) return 1;
+  std::printf("realtime runs of scenarios/flat.yaml, %.0f s each%s:\n", duration,
+              load ? ", with a process spinning on one core" : "");
+  std::printf("  %8s %8s %8s %10s %10s %10s\n", "rate Hz", "late", "overruns", "loop p50", "loop p99", "commands");
+  // Late commands of a run at `rate`, or -1 if the run failed.
+  auto probe = [&](double rate) -> long {
+    RunOptions ro;
+    ro.scenario = (fs::path(NEUROLOCO_SOURCE_DIR) / "scenarios" / "flat.yaml").string();
+    ro.out = std::string(tmp) + "/r" + std::to_string(static_cast<long>(rate));
+    ro.sets = {"duration=" + std::to_string(duration), "hold_until=" + std::to_string(std::min(4.0, duration / 2)),
+               "timing=realtime", "control_rate=" + std::to_string(rate)};
+    ro.report = false;
+    ro.quiet = true;
+    if (run_command(ro) != 0) return -1;
+    std::ifstream f(ro.out + "/summary.json");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    const analysis::Json t = analysis::Json::parse(ss.str()).at("timing");
+    const long late = static_cast<long>(t.at("late_commands").as_number());
+    std::printf("  %8.0f %8ld %8.0f %10.0f %10.0f %10.0f\n", rate, late, t.at("overruns").as_number(),
+                t.at("loop_us_p50").as_number(), t.at("loop_us_p99").as_number(), 4 * duration * rate);
+    std::fflush(stdout);
+    fs::remove_all(ro.out);
+    return late;
+  };
+  double good = 0, bad = 0;
+  for (double r = start; r <= 2000; r *= 2) {
+    const long late = probe(r);
+    if (late != 0) {
+      bad = r;
+      break;
+    }
+    good = r;
+  }
+  for (int k = 0; k < steps && good > 0 && bad > 0; ++k) {
+    const double mid = std::round((good + bad) / 2);
+    if (mid <= good || mid >= bad) break;
+    (probe(mid) == 0 ? good : bad) = mid;
+  }
+  if (spinner > 0) {
+    ::kill(spinner, SIGKILL);
+    ::waitpid(spinner, nullptr, 0);
+  }
+  fs::remove_all(tmp);
+  if (good == 0)
+    std::printf("no rate from %.0f Hz up ran without a late command\n", start);
+  else
+    std::printf("highest rate without a late command: %.0f Hz%s\n", good,
+                bad > 0 ? (" (late commands at " + std::to_string(static_cast<long>(bad)) + " Hz)").c_str()
+                        : " (the highest tried)");
   return 0;
 }
 
@@ -182,6 +258,15 @@ int main(int argc, char** argv) {
   auto* latency = bench->add_subcommand(
       "latency", "round trips of raw UDP, Fast DDS ping-pong (shared memory, UDP) and our lockstep tick, side by side");
   latency->add_option("--samples", b.samples, "round trips per measurement")->check(CLI::Range(100, 1000000));
+  double rate_duration = 60, rate_start = 60;
+  int rate_steps = 3;
+  bool rate_load = false;
+  auto* rate = bench->add_subcommand(
+      "rate", "the highest control rate at which a realtime run of the flat scenario has no late command");
+  rate->add_option("--duration", rate_duration, "simulated (= wall) seconds of each run")->check(CLI::Range(5.0, 600.0));
+  rate->add_option("--start", rate_start, "the first rate tried, doubled until late (Hz)")->check(CLI::Range(10.0, 2000.0));
+  rate->add_option("--steps", rate_steps, "halvings of the interval after the first late rate")->check(CLI::Range(0, 10));
+  rate->add_flag("--load", rate_load, "with a competing process keeping one core busy");
   std::string echo_transport = "shm";
   int echo_domain = 0;
   auto* echo = app.add_subcommand("bench-echo", "(internal) the echo side of the DDS ping-pong");
@@ -193,6 +278,7 @@ int main(int argc, char** argv) {
   if (run->parsed()) return run_command(o);
   if (report->parsed()) return report_command(report_dirs, report_out);
   if (echo->parsed()) return bench_echo(echo_domain, echo_transport);
+  if (rate->parsed()) return bench_rate(rate_duration, rate_start, rate_steps, rate_load);
   if (latency->parsed()) {
     // Our tick first: a lockstep run of the flat scenario, then the floor measured the same way.
     char tmpl[] = "/tmp/neuroloco_bench_XXXXXX";

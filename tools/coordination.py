@@ -1,0 +1,131 @@
+#!/usr/bin/python3
+"""Coordination under delay and loss (issue 7): the flat experiment in realtime mode with the links between
+the legs and the simulator impaired (scenario key `impair`, the impaired UDPv4 transport), one run per cell of
+a delay x loss grid. Each run's summary.json gives whether a stable gait emerged, when, which, the speed and
+whether the robot fell; the table goes to OUT/coordination.csv and OUT/coordination.md, the heat map to
+OUT/coordination.png.
+
+Usage (Debian's /usr/bin/python3 with matplotlib):
+  tools/coordination.py OUT [--delays 0,2,5,10,20,50] [--losses 0,1,5,10] [--set K=V]... [--orchestrator PATH]
+
+Runs are one at a time (realtime runs must own the machine's time); an existing cell whose summary.json is there
+is reused (delete its folder to run it again). It takes about (duration + 3 s) per cell.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def run_cell(orch, out, delay, loss, sets, seed):
+    d = os.path.join(out, f"d{delay:g}_l{loss:g}")
+    summary = os.path.join(d, "summary.json")
+    if not os.path.exists(summary):
+        spec = f"delay_ms={delay:g},loss={loss / 100:g},seed={seed}"
+        argv = [orch, "run", os.path.join(ROOT, "scenarios", "flat.yaml"), "--timing", "realtime", "--out", d,
+                "--no-figures", "--set", "impair=" + ("" if delay == 0 and loss == 0 else spec)]
+        for s in sets:
+            argv += ["--set", s]
+        t0 = time.time()
+        p = subprocess.run(argv, capture_output=True, text=True)
+        if p.returncode != 0 and not os.path.exists(summary):
+            print(f"  delay {delay} ms, loss {loss} %: the run failed:\n{p.stderr[-2000:]}", file=sys.stderr)
+            return {"delay_ms": delay, "loss_pct": loss, "completed": False}
+        print(f"  delay {delay:g} ms, loss {loss:g} %: {time.time() - t0:.0f} s", file=sys.stderr)
+    s = json.load(open(summary))
+    g, m, st, t = s["gait"], s["motion"], s["stability"], s["timing"]
+    return {
+        "delay_ms": delay, "loss_pct": loss, "completed": True,
+        "stable": g["converged"], "convergence_s": g["convergence_time_s"], "gait": g["name"],
+        "nearest": g["nearest"]["name"],
+        "RH": g["relative_phase"]["RH"]["mean"], "LF": g["relative_phase"]["LF"]["mean"],
+        "LH": g["relative_phase"]["LH"]["mean"],
+        "speed_mps": m["speed_last5_mps"], "fell": st["fell"],
+        "late_commands": t["late_commands"], "overruns": t["overruns"], "loop_us_p50": t["loop_us_p50"],
+    }
+
+
+def fmt(v, f="{:.2f}"):
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "-"
+    return f.format(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else str(v)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("out")
+    ap.add_argument("--delays", default="0,2,5,10,20,50")
+    ap.add_argument("--losses", default="0,1,5,10")
+    ap.add_argument("--set", action="append", default=[], dest="sets")
+    ap.add_argument("--seed", type=int, default=1, help="seed of the impairment schedule")
+    ap.add_argument("--orchestrator", default=os.path.join(ROOT, "build", "bin", "orchestrator"))
+    a = ap.parse_args()
+    delays = [float(x) for x in a.delays.split(",")]
+    losses = [float(x) for x in a.losses.split(",")]
+    os.makedirs(a.out, exist_ok=True)
+    rows = []
+    for loss in losses:
+        for delay in delays:
+            rows.append(run_cell(a.orchestrator, a.out, delay, loss, a.sets, a.seed))
+    keys = ["delay_ms", "loss_pct", "completed", "stable", "convergence_s", "gait", "nearest", "RH", "LF", "LH",
+            "speed_mps", "fell", "late_commands", "overruns", "loop_us_p50"]
+    with open(os.path.join(a.out, "coordination.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: r.get(k) for k in keys})
+    with open(os.path.join(a.out, "coordination.md"), "w") as f:
+        f.write("| delay (ms) | loss (%) | stable | after drop (s) | gait (nearest) | RH / LF / LH | speed (m/s) "
+                "| fell | late commands |\n|---|---|---|---|---|---|---|---|---|\n")
+        for r in rows:
+            if not r["completed"]:
+                f.write(f"| {fmt(r['delay_ms'], '{:g}')} | {fmt(r['loss_pct'], '{:g}')} | run failed |||||||\n")
+                continue
+            f.write(f"| {r['delay_ms']:g} | {r['loss_pct']:g} | {'yes' if r['stable'] else 'no'} | "
+                    f"{fmt(r['convergence_s'], '{:.1f}')} | {r['gait']} ({r['nearest']}) | "
+                    f"{fmt(r['RH'])} / {fmt(r['LF'])} / {fmt(r['LH'])} | {fmt(r['speed_mps'], '{:.3f}')} | "
+                    f"{'yes' if r['fell'] else 'no'} | {r['late_commands']} |\n")
+    draw(rows, delays, losses, os.path.join(a.out, "coordination.png"))
+    print(open(os.path.join(a.out, "coordination.md")).read())
+
+
+def draw(rows, delays, losses, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    conv = np.full((len(losses), len(delays)), np.nan)
+    label = [["" for _ in delays] for _ in losses]
+    for r in rows:
+        i, j = losses.index(r["loss_pct"]), delays.index(r["delay_ms"])
+        if not r["completed"]:
+            label[i][j] = "failed"
+            continue
+        c = r["convergence_s"]
+        conv[i, j] = c if (r["stable"] and c is not None) else np.nan
+        label[i][j] = ("FELL\n" if r["fell"] else "") + (f"{r['gait']}\n{c:.1f} s" if r["stable"] and c is not None
+                                                          else "no stable\ngait")
+    fig, ax = plt.subplots(figsize=(1.4 * len(delays) + 2, 1.1 * len(losses) + 1.5))
+    im = ax.imshow(conv, cmap="viridis_r", aspect="auto")
+    for i in range(len(losses)):
+        for j in range(len(delays)):
+            ax.text(j, i, label[i][j], ha="center", va="center", fontsize=7,
+                    color="white" if not np.isnan(conv[i, j]) else "black")
+    ax.set_xticks(range(len(delays)), [f"{d:g}" for d in delays])
+    ax.set_yticks(range(len(losses)), [f"{l:g}" for l in losses])
+    ax.set_xlabel("one-way delay, legs <-> simulator (ms)")
+    ax.set_ylabel("datagram loss (%)")
+    ax.set_title("Time to a stable gait after the drop (s), realtime 60 Hz; blank: none")
+    fig.colorbar(im, ax=ax, label="s after the drop")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+if __name__ == "__main__":
+    main()
