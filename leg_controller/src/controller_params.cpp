@@ -26,6 +26,12 @@ const ParamTable<ControllerParams>& controller_param_table() {
           {"mn_bias_hip1", &P::mn_bias_hip1, 0.0, -2.0, 2.0, "1", "hip1 motor neuron bias B1"},
           {"mn_bias_hip2", &P::mn_bias_hip2, -0.2, -2.0, 2.0, "1", "hip2 motor neuron bias B2"},
           {"mn_bias_knee", &P::mn_bias_knee, -0.2, -2.0, 2.0, "1", "knee motor neuron bias B3"},
+          // Eq. 3 has unit weights from the VRNs. A negative weight inverts that joint's CPG-driven signal: with
+          // d = 1 and w_mn_knee = -1 the hip2/knee pattern is the d = 0 pattern turned a quarter cycle earlier
+          // against the CPG, so that the stance stall of a loaded CPG falls at the end of the push instead of at
+          // its start (docs/tuning.md, round 2).
+          {"w_mn_hip2", &P::w_mn_hip2, 1.0, -2.0, 2.0, "1", "weight from the hip2 VRN to the hip2 motor neuron"},
+          {"w_mn_knee", &P::w_mn_knee, 1.0, -2.0, 2.0, "1", "weight from the knee VRN to the knee motor neuron"},
           // Sensory feedback
           {"grf_norm", &P::grf_norm, 138.3, 1.0, 2000.0, "N",
            "GRF that counts as F = 1 (default: half the weight of the 28.2 kg robot)"},
@@ -77,8 +83,51 @@ const ParamTable<JointMap>& joint_map_param_table() {
            "knee neuron outputs below this map to the same set point (flat stance); -1 = off"},
           {"reflex_below_floor", &J::reflex_below_floor, 0, 0, 1, "bool",
            "the floor flattens the knee's CPG part only, so a reflex can extend a leg in stance"},
+          // Fore and hind legs of a quadruped carry different loads and meet the ground at different angles
+          // (issue 5: the hind legs shuffled or locked in phase with the fore legs when all four shared one
+          // map). These shift the hind legs' (RH, LH) map from the shared one; 0 = one map for all legs.
+          {"hind_hip1_shift", &J::hind_hip1_shift, 0.0, -1.0, 1.0, "rad", "added to hip1_offset on the hind legs"},
+          {"hind_hip2_shift", &J::hind_hip2_shift, 0.0, -1.0, 1.0, "rad", "added to hip2_offset on the hind legs"},
+          {"hind_hip2_gain_delta", &J::hind_hip2_gain_delta, 0.0, -2.0, 2.0, "rad",
+           "added to hip2_gain on the hind legs"},
+          {"hind_knee_shift", &J::hind_knee_shift, 0.0, -1.0, 1.0, "rad", "added to knee_offset on the hind legs"},
+          {"hind_knee_gain_delta", &J::hind_knee_gain_delta, 0.0, -2.0, 2.0, "rad",
+           "added to knee_gain on the hind legs"},
+          {"hind_knee_floor_delta", &J::hind_knee_floor_delta, 0.0, -1.0, 1.0, "1",
+           "added to knee_floor on the hind legs (a floor of -1, off, stays off)"},
+      },
+      [](const J& m) {
+        // The hind legs' resulting values must lie in the shared values' ranges too.
+        const JointMap h = joint_map_for_leg(m, 1);
+        auto in = [](double v, double lo, double hi, const char* what) {
+          if (!(v >= lo && v <= hi))
+            throw ParamError(std::string("joint_map: the hind legs' ") + what + " = " + format_number(v) +
+                             " (shared value + hind_* change) must lie in [" + format_number(lo) + ", " +
+                             format_number(hi) + "]");
+        };
+        in(h.hip1_offset, -1.5, 1.5, "hip1_offset");
+        in(h.hip2_offset, -1.5, 1.5, "hip2_offset");
+        in(h.hip2_gain, -3.0, 3.0, "hip2_gain");
+        in(h.knee_offset, -1.0, 3.0, "knee_offset");
+        in(h.knee_gain, -3.0, 3.0, "knee_gain");
+        in(h.knee_floor, -1.0, 1.0, "knee_floor");
       }};
   return table;
+}
+
+JointMap joint_map_for_leg(const JointMap& m, int leg) {
+  JointMap r = m;
+  if (is_hind_leg(leg)) {
+    r.hip1_offset += m.hind_hip1_shift;
+    r.hip2_offset += m.hind_hip2_shift;
+    r.hip2_gain += m.hind_hip2_gain_delta;
+    r.knee_offset += m.hind_knee_shift;
+    r.knee_gain += m.hind_knee_gain_delta;
+    if (m.knee_floor > -1.0) r.knee_floor = m.knee_floor + m.hind_knee_floor_delta;
+  }
+  r.hind_hip1_shift = r.hind_hip2_shift = r.hind_hip2_gain_delta = 0;
+  r.hind_knee_shift = r.hind_knee_gain_delta = r.hind_knee_floor_delta = 0;
+  return r;
 }
 
 }  // namespace neuroloco

@@ -34,6 +34,7 @@ LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::stri
   const auto seed = static_cast<std::uint64_t>(run.seed);
   for (int leg = 0; leg < kLegCount; ++leg) {
     const auto i = static_cast<std::size_t>(leg);
+    c.leg_joint_map[i] = joint_map_for_leg(c.joint_map, leg);
     if (run.cpg_start == "in_phase") {
       // The paper's start: every CPG in the same state.
       c.initial_o1[i] = c.controller.cpg_init_o1;

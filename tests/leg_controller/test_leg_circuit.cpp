@@ -201,5 +201,33 @@ TEST(JointMap, ReflexActsBelowTheKneeFloor) {
   for (int n = 0; n < 60; ++n) EXPECT_EQ(plain2.step({}).q_cmd[kKnee], reflexed2.step(in).q_cmd[kKnee]);
 }
 
+TEST(JointMap, HindLegsTakeTheirOwnShiftsAndForeLegsTheSharedMap) {
+  JointMap m = kMap;
+  m.knee_floor = -0.05;
+  m.hind_hip2_shift = -0.1;
+  m.hind_hip2_gain_delta = 0.05;
+  m.hind_knee_floor_delta = 0.02;
+  joint_map_param_table().check(m);
+  for (int leg : {0, 2}) {  // RF, LF
+    const JointMap f = joint_map_for_leg(m, leg);
+    EXPECT_DOUBLE_EQ(f.hip2_offset, m.hip2_offset);
+    EXPECT_DOUBLE_EQ(f.hip2_gain, m.hip2_gain);
+    EXPECT_DOUBLE_EQ(f.knee_floor, m.knee_floor);
+    EXPECT_EQ(f.hind_hip2_shift, 0.0);
+  }
+  for (int leg : {1, 3}) {  // RH, LH
+    const JointMap h = joint_map_for_leg(m, leg);
+    EXPECT_DOUBLE_EQ(h.hip2_offset, m.hip2_offset - 0.1);
+    EXPECT_DOUBLE_EQ(h.hip2_gain, m.hip2_gain + 0.05);
+    EXPECT_DOUBLE_EQ(h.knee_floor, -0.03);
+    EXPECT_DOUBLE_EQ(h.knee_offset, m.knee_offset);
+    EXPECT_EQ(h.hind_knee_floor_delta, 0.0);
+  }
+  m.hind_knee_floor_delta = 1.0;  // the hind floor would be 0.95: allowed; 1.5 past the range is refused
+  EXPECT_NO_THROW(joint_map_param_table().check(m));
+  m.knee_floor = 0.5;
+  EXPECT_THROW(joint_map_param_table().check(m), ParamError);
+}
+
 }  // namespace
 }  // namespace neuroloco

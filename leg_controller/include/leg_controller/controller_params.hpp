@@ -25,6 +25,7 @@ struct ControllerParams {
   double v;       // VRN speed input (amplitude of hip2 and knee signals)
   // Motor neurons (Eq. 3)
   double mn_bias_hip1, mn_bias_hip2, mn_bias_knee;
+  double w_mn_hip2, w_mn_knee;  // weights VRN -> hip2 and knee motor neurons (the paper's unit weights: 1)
   // Sensory feedback: F(n) = normalised, low-passed GRF
   double grf_norm;     // force that counts as F = 1
   double grf_lowpass;  // y(n) = (1 - grf_lowpass) x(n) + grf_lowpass y(n-1)
@@ -42,12 +43,27 @@ struct ControllerParams {
 // hip1 + elevates, hip2 + forward, knee + flexion). The knee may have a floor, so that the part of the cycle
 // below it is a flat stance (floor -1 = off): q = offset + gain max(mn, floor); or, with
 // reflex_below_floor, the floor applies to the knee neuron's CPG part only and the reflex's part comes on top.
+// The hind legs (RH, LH) may have their own map: the hind_* values are added to the shared ones for those legs
+// only (all 0: the four legs share one map). A leg's own map is joint_map_for_leg(); it is a constant of the
+// robot, not a signal: no leg sees another's.
 struct JointMap {
   double hip1_offset, hip1_gain;
   double hip2_offset, hip2_gain;
   double knee_offset, knee_gain, knee_floor;
   bool reflex_below_floor;
+  double hind_hip1_shift;       // added to hip1_offset on the hind legs
+  double hind_hip2_shift;       // added to hip2_offset on the hind legs
+  double hind_hip2_gain_delta;  // added to hip2_gain on the hind legs
+  double hind_knee_shift;       // added to knee_offset on the hind legs
+  double hind_knee_gain_delta;  // added to knee_gain on the hind legs
+  double hind_knee_floor_delta; // added to knee_floor on the hind legs (a floor of -1, off, stays off)
 };
+
+inline bool is_hind_leg(int leg) { return leg == 1 || leg == 3; }  // RH, LH in the order RF, RH, LF, LH
+
+// The map one leg uses: for a hind leg the hind_* values added, for a fore leg the shared values; the hind_*
+// fields of the result are 0.
+JointMap joint_map_for_leg(const JointMap& m, int leg);
 
 const ParamTable<ControllerParams>& controller_param_table();  // section "controller"
 const ParamTable<JointMap>& joint_map_param_table();           // section "joint_map"

@@ -15,7 +15,8 @@ namespace neuroloco {
 
 struct LegConfig {
   ControllerParams controller;
-  JointMap joint_map;
+  JointMap joint_map;                              // the robot's joint_map section, as declared
+  std::array<JointMap, kLegCount> leg_joint_map{};  // each leg's own map: joint_map_for_leg(joint_map, leg)
   bool lockstep = true;
   std::array<double, kLegCount> initial_o1{}, initial_o2{};  // each leg's CPG start
 };

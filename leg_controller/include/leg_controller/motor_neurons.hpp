@@ -11,19 +11,22 @@ enum Joint : int { kHip1 = 0, kHip2 = 1, kKnee = 2 };
 
 class MotorNeurons {
  public:
-  explicit MotorNeurons(const ControllerParams& p) : bias_{p.mn_bias_hip1, p.mn_bias_hip2, p.mn_bias_knee} {}
+  explicit MotorNeurons(const ControllerParams& p)
+      : bias_{p.mn_bias_hip1, p.mn_bias_hip2, p.mn_bias_knee}, w_hip2_(p.w_mn_hip2), w_knee_(p.w_mn_knee) {}
 
-  // Eq. 3, o_i(n+1) = tanh(sum_j w_ij o_j(n) + B_i), with unit weights:
-  //   hip1 = tanh(B1);  hip2 = tanh(vrn_hip2 + reflex_hip2 + B2);  knee = tanh(vrn_knee + reflex_knee + B3)
+  // Eq. 3, o_i(n+1) = tanh(sum_j w_ij o_j(n) + B_i), with unit weights from the reflex and weights w_mn_hip2,
+  // w_mn_knee (the paper's: 1) from the VRNs:
+  //   hip1 = tanh(B1);  hip2 = tanh(w_h vrn_hip2 + reflex_hip2 + B2);  knee = tanh(w_k vrn_knee + reflex_knee + B3)
   void step(double vrn_hip2, double vrn_knee, double reflex_hip2, double reflex_knee);
 
   const std::array<double, 3>& outputs() const { return o_; }
   double knee() const { return o_[kKnee]; }
-  // What the knee neuron would output from the CPG path alone, tanh(vrn_knee + B3): the knee floor applies to it.
+  // What the knee neuron would output from the CPG path alone, tanh(w_k vrn_knee + B3): the knee floor applies to it.
   double knee_cpg() const { return knee_cpg_; }
 
  private:
   std::array<double, 3> bias_;
+  double w_hip2_ = 1, w_knee_ = 1;
   std::array<double, 3> o_{};
   double knee_cpg_ = 0;
 };

@@ -20,7 +20,7 @@ RunTiming run_inprocess(const Scenario& scenario, const RunSinks& sinks) {
   const LegConfig cfg = leg_config_from_yaml(yaml, "scenario");
   // A leg's circuit in its initial state (at the start, and when a killed leg is restarted).
   auto new_leg = [&](std::size_t i) {
-    return std::make_unique<LegCircuit>(cfg.controller, cfg.joint_map, cfg.initial_o1[i], cfg.initial_o2[i]);
+    return std::make_unique<LegCircuit>(cfg.controller, cfg.leg_joint_map[i], cfg.initial_o1[i], cfg.initial_o2[i]);
   };
   std::vector<std::unique_ptr<LegCircuit>> legs;
   for (std::size_t i = 0; i < kLegCount; ++i) legs.push_back(new_leg(i));
