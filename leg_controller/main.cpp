@@ -40,21 +40,29 @@ class LegProcess {
     auto last_assert = std::chrono::steady_clock::now();
     while (!stop_requested() && !finished_) {
       dds::wait_for_data(ws_, 50ms);
+      const auto now = std::chrono::steady_clock::now();
+      // Ready once matched with the simulator and once the body reflex's writer is alive as this leg sees it (in
+      // lockstep a leg waits for the reflex only while it is alive: a leg that had not seen it yet would go on
+      // without it, and the run would not be deterministic), or 1 s after matching when the reflex is not there.
+      // Until then the leg is not alive for the simulator (no assertion, no command): a restarted leg rejoins
+      // only once it can answer as the others do.
+      const bool matched = dds::matched_writers(sensor_) > 0 && dds::matched_readers(command_) > 0;
+      if (!matched) matched_since_.reset();
+      if (matched && !matched_since_) matched_since_ = now;
+      if (!ready_ && matched && (dds::alive_writers(reflex_) > 0 || now - *matched_since_ > 1s)) {
+        ready_ = true;
+        if (run_ == 0) publish_status(msg::STATUS_READY, "");
+      }
       // Liveliness is asserted by every command; while idle (between runs, or while the simulator waits on
       // another leg) assert it explicitly so the simulator does not take this leg for dead.
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last_assert >= dds::kLivelinessAssertPeriod) {
+      if (ready_ && now - last_assert >= dds::kLivelinessAssertPeriod) {
         command_->assert_liveliness();
         last_assert = now;
-      }
-      if (run_ == 0 && !ready_ && dds::matched_writers(sensor_) > 0 && dds::matched_readers(command_) > 0) {
-        ready_ = true;
-        publish_status(msg::STATUS_READY, "");
       }
       take_control();
       take_reflexes();
       take_sensors();
-      if (pending_ && answer(*pending_)) pending_.reset();
+      if (ready_ && pending_ && answer(*pending_)) pending_.reset();
     }
     if (!failed_) publish_status(msg::STATUS_STOPPED, "");  // a FAILED status stays the last word
     return failed_ ? 1 : 0;
@@ -70,7 +78,8 @@ class LegProcess {
       if (c.command() == msg::CONTROL_START && run_ == 0) {
         try {
           const LegConfig cfg = leg_config_from_yaml(c.scenario(), "run/control");
-          circuit_ = std::make_unique<LegCircuit>(cfg.controller, cfg.joint_map, cfg.initial_o1[leg_], cfg.initial_o2[leg_]);
+          circuit_ = std::make_unique<LegCircuit>(cfg.controller, cfg.leg_joint_map[static_cast<std::size_t>(leg_)],
+                                                  cfg.initial_o1[leg_], cfg.initial_o2[leg_]);
           lockstep_ = cfg.lockstep;
           run_ = c.run();
           pending_.reset();
@@ -181,6 +190,7 @@ class LegProcess {
   std::uint64_t run_ = 0;
   bool lockstep_ = true;
   bool ready_ = false;
+  std::optional<std::chrono::steady_clock::time_point> matched_since_;
   bool finished_ = false;
   bool failed_ = false;
   std::unique_ptr<LegCircuit> circuit_;
