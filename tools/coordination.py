@@ -115,8 +115,8 @@ def draw(rows, delays, losses, path):
     im = ax.imshow(conv, cmap="viridis_r", aspect="auto")
     for i in range(len(losses)):
         for j in range(len(delays)):
-            ax.text(j, i, label[i][j], ha="center", va="center", fontsize=7,
-                    color="white" if not np.isnan(conv[i, j]) else "black")
+            ax.text(j, i, label[i][j], ha="center", va="center", fontsize=7, color="black",
+                    bbox=dict(boxstyle="round", facecolor="white", alpha=0.7, linewidth=0))
     ax.set_xticks(range(len(delays)), [f"{d:g}" for d in delays])
     ax.set_yticks(range(len(losses)), [f"{l:g}" for l in losses])
     ax.set_xlabel("one-way delay, legs <-> simulator (ms)")
