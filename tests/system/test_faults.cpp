@@ -185,3 +185,24 @@ TEST(Faults, TwentyRestartsLeaveNoGrowthInTheSurvivors) {
               << last[s].threads << ", /dev/shm maps " << first[s].shm_maps << " -> " << last[s].shm_maps << "\n";
   }
 }
+
+// The fault experiment, scenarios/fault_leg.yaml as it is (RF killed at 12 s, restarted 2 s later, 30 s):
+// the robot does not fall and the gait is stable again within 10 s of the rejoin. (The detection delay is a
+// latency figure, recorded by the run and in docs/distributed.md, not asserted here.)
+TEST(Faults, FaultLegScenarioRecoversWithoutFalling) {
+  const std::string dir = fresh_dir("fault_leg");
+  std::string log;
+  ASSERT_EQ(run({kBin + "/orchestrator", "run", kSrc + "/scenarios/fault_leg.yaml", "--out", dir, "--no-figures",
+                 "--domain", std::to_string(test_domain(14))},
+                &log),
+            0)
+      << log;
+  const std::string summary = slurp(dir + "/summary.json");
+  EXPECT_EQ(first_fault_field(summary, "fell"), "false") << summary;
+  EXPECT_EQ(first_fault_field(summary, "recovered"), "true") << summary;
+  const std::string recovery = first_fault_field(summary, "recovery_s");
+  ASSERT_FALSE(recovery.empty() || recovery == "null") << summary;
+  EXPECT_LE(std::stod(recovery), 10.0);
+  std::cout << "RF seen lost after " << first_fault_field(summary, "detection_ms") << " ms; stable again "
+            << recovery << " s after the rejoin\n";
+}
