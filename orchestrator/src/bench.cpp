@@ -88,12 +88,16 @@ std::vector<double> udp_round_trips(int samples) {
 
 const char* transport_name(dds::Transport t) { return t == dds::Transport::kShm ? "shm" : "udp"; }
 
-// Fast DDS round trips with the QoS of the per-tick topics (reliable, keep last 8) between this process and an
-// echo process (`orchestrator bench-echo`), over one transport.
-std::vector<double> dds_round_trips(const std::string& self, int domain, dds::Transport transport, int samples) {
-  Child echo = spawn("bench_echo", {self, "bench-echo", "--domain", std::to_string(domain), "--transport", transport_name(transport)},
-                     "/dev/null");
-  std::vector<Child> children{echo};
+// Fast DDS round trips with the QoS of the per-tick topics (reliable, keep last 8) between this process and
+// `echoes` echo processes (`orchestrator bench-echo`), over one transport: a round trip ends when every echo has
+// answered (with 4 echoes, the shape of our tick: one fan-out to four legs and back).
+std::vector<double> dds_round_trips(const std::string& self, int domain, dds::Transport transport, int samples,
+                                    int echoes = 1) {
+  std::vector<Child> children;
+  for (int k = 0; k < echoes; ++k)
+    children.push_back(spawn("bench_echo", {self, "bench-echo", "--domain", std::to_string(domain), "--transport",
+                                            transport_name(transport)},
+                             "/dev/null"));
   std::vector<double> rtt;
   {
     dds::Node node("bench_ping", domain, transport);
@@ -102,9 +106,12 @@ std::vector<double> dds_round_trips(const std::string& self, int domain, dds::Tr
     dds::fdds::WaitSet ws;
     dds::attach_data_available(ws, r);
     const auto deadline = std::chrono::steady_clock::now() + 20s;
-    while ((dds::matched_readers(w) == 0 || dds::matched_writers(r) == 0) && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(10ms);
-    if (dds::matched_readers(w) == 0 || dds::matched_writers(r) == 0) {
+    auto all_matched = [&] {
+      return dds::matched_readers(w) == echoes &&
+             dds::matched_writers(r) == echoes;
+    };
+    while (!all_matched() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
+    if (!all_matched()) {
       stop_all(children, 1.0);
       throw std::runtime_error(std::string("bench: the DDS echo process was not discovered over ") + transport_name(transport));
     }
@@ -114,13 +121,13 @@ std::vector<double> dds_round_trips(const std::string& self, int domain, dds::Tr
       m.tick(static_cast<std::uint32_t>(i));
       const std::int64_t t0 = monotonic_ns();
       w->write(&m);
-      bool got = false;
-      while (!got && us_since(t0) < 1e6) {
+      int got = 0;
+      while (got < echoes && us_since(t0) < 1e6) {
         dds::wait_for_data(ws, 100ms);
         msg::LegSensor back;
-        while (dds::take_one(r, back)) got = got || back.tick() == static_cast<std::uint32_t>(i);
+        while (dds::take_one(r, back)) got += back.tick() == static_cast<std::uint32_t>(i);
       }
-      if (got && i >= 20) rtt.push_back(us_since(t0));
+      if (got == echoes && i >= 20) rtt.push_back(us_since(t0));
     }
     m.tick(0xFFFFFFFFu);  // tells the echo to leave
     w->write(&m);
@@ -167,6 +174,9 @@ int bench_latency(const BenchOptions& o) {
   const Stats dudp = stats_of(dds_round_trips(o.self, o.domain, dds::Transport::kUdp, o.samples));
   std::printf("%s", row("Fast DDS ping-pong, UDPv4", dudp).c_str());
   std::fflush(stdout);
+  const Stats fan = stats_of(dds_round_trips(o.self, o.domain, dds::Transport::kShm, o.samples, 4));
+  std::printf("%s", row("Fast DDS fan-out to 4 echoes, shm", fan).c_str());
+  std::fflush(stdout);
   Stats loop;
   if (!o.loop_run_dir.empty()) {
     // loop_us of a lockstep run made by the caller: column 'loop_us' of its telemetry, the running ticks.
@@ -183,7 +193,8 @@ int bench_latency(const BenchOptions& o) {
   }
   std::printf("ratios of the medians: ping-pong shm / raw UDP %.2f, ping-pong udp / raw UDP %.2f", shm.p50 / udp.p50,
               dudp.p50 / udp.p50);
-  if (loop.n) std::printf(", loop / ping-pong shm %.2f", loop.p50 / shm.p50);
+  std::printf(", fan-out to 4 / ping-pong shm %.2f", fan.p50 / shm.p50);
+  if (loop.n) std::printf(", loop / ping-pong shm %.2f, loop / fan-out to 4 %.2f", loop.p50 / shm.p50, loop.p50 / fan.p50);
   std::printf("\n");
   return 0;
 }

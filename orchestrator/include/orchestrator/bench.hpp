@@ -1,6 +1,7 @@
 // Benchmarks of the middleware's part: `orchestrator bench latency` measures, in one run on this machine, the
 // floor (raw UDP loopback, Fast DDS ping-pong with the per-tick topics' QoS over shared memory and over UDP)
-// beside our lockstep tick, and prints their percentiles and ratios.
+// and a fan-out to four echo processes and back (the shape of one tick) beside our lockstep tick, and prints
+// their percentiles and ratios. `orchestrator bench rate` is in orchestrator/main.cpp.
 #pragma once
 
 #include <string>
