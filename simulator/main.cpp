@@ -159,6 +159,7 @@ class SimulatorProcess {
     for (std::size_t i = 0; i < kLegCount; ++i)
       for (std::size_t j = 0; j < 3; ++j) set[i].q[j] = sensors.legs[i].q[j];  // hold the initial pose
     long late = 0, missed = 0, resends = 0;
+    std::vector<double> jitter_us;  // realtime: each tick's start after its due time
     bool dropped = false;
     const long ticks = s.ticks();
     const auto t_start = Clock::now();
@@ -222,6 +223,8 @@ class SimulatorProcess {
         next_tick += period;
         if (Clock::now() > next_tick) ++missed;  // this tick ran into the next one's period
         std::this_thread::sleep_until(next_tick);
+        // Jitter: how far the next tick starts from its due time (the wake-up's lateness, or an overrun's).
+        jitter_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - next_tick).count());
       }
     }
     if (stop_requested()) return 0;  // interrupted: the caller reports STOPPED, not FINISHED
@@ -229,6 +232,12 @@ class SimulatorProcess {
     std::ostringstream detail;
     detail << "wall_s: " << wall << "\nlate_commands: " << late << "\noverruns: " << missed
            << "\nsensor_resends: " << resends << "\nreflex_missed: " << reflex_missed_ << "\n";
+    if (!jitter_us.empty()) {
+      std::sort(jitter_us.begin(), jitter_us.end());
+      auto at = [&](double p) { return jitter_us[static_cast<std::size_t>(p * static_cast<double>(jitter_us.size() - 1))]; };
+      detail << "tick_jitter_us_p50: " << at(0.5) << "\ntick_jitter_us_p99: " << at(0.99)
+             << "\ntick_jitter_us_max: " << jitter_us.back() << "\n";
+    }
     status_.publish(msg::STATUS_FINISHED, run_, detail.str());
     return 0;
   }

@@ -250,6 +250,11 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
         out.overruns = d["overruns"].as<long>();
         out.resends = d["sensor_resends"].as<long>();
         out.reflex_missed = d["reflex_missed"].as<long>();
+        if (d["tick_jitter_us_p50"]) {
+          out.jitter_p50_us = d["tick_jitter_us_p50"].as<double>();
+          out.jitter_p99_us = d["tick_jitter_us_p99"].as<double>();
+          out.jitter_max_us = d["tick_jitter_us_max"].as<double>();
+        }
       }
     }
     if (!finished && seconds_since(last_row) > kStallTimeout_s)

@@ -122,6 +122,9 @@ void RunDirectory::finish(const RunOutcome& o) {
   timing.set("overruns", o.overruns);
   timing.set("sensor_resends", o.resends);
   timing.set("reflex_missed", o.reflex_missed);
+  timing.set("tick_jitter_us_p50", o.jitter_p50_us);
+  timing.set("tick_jitter_us_p99", o.jitter_p99_us);
+  timing.set("tick_jitter_us_max", o.jitter_max_us);
   Json root = Json::object();
   Json run = Json::object();
   run.set("name", scenario_.run.name);
