@@ -106,6 +106,7 @@ Node::Node(const std::string& name, int domain, Transport transport) : name_(nam
   }
   if (choice == "shm" || choice == "udp" || choice == "impaired") {
     pq.transport().use_builtin_transports = false;
+    pq.transport().user_transports.clear();  // a transport of an XML profile (docker/fastdds_profile.xml) too
     if (choice == "shm") {
       pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
     } else if (choice == "udp") {

@@ -148,6 +148,10 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
     argv_of[name] = {(fs::path(o.bin_dir) / exe).string(), "--domain", domain};
     if (exe == "leg_controller") argv_of[name].insert(argv_of[name].end(), {"--leg", name.substr(4)});
   }
+  if (o.attach && !s.run.impair.empty())
+    std::fprintf(stderr, "orchestrator: impair = '%s' is not applied: attached, the processes are not started here "
+                         "(set NEUROLOCO_TRANSPORT=impaired and NEUROLOCO_IMPAIR where they are)\n",
+                 s.run.impair.c_str());
   try {
     if (!o.attach)
       for (const auto& name : process_names()) start(name);
