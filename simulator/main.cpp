@@ -35,6 +35,8 @@ constexpr auto kResendAfter = std::chrono::milliseconds(50);
 // Lockstep: how long a tick is held for a scheduled fault to take effect (the process seen lost, or back).
 // (Less than the orchestrator's 30 s stall watchdog, so that a fault that does not happen is reported as such.)
 constexpr auto kFaultWait = std::chrono::seconds(10);
+// Lockstep: how long a tick is held when every leg was lost at once, for one to come back.
+constexpr auto kAllLostWait = std::chrono::seconds(2);
 
 class SimulatorProcess {
  public:
@@ -159,6 +161,7 @@ class SimulatorProcess {
     for (std::size_t i = 0; i < kLegCount; ++i)
       for (std::size_t j = 0; j < 3; ++j) set[i].q[j] = sensors.legs[i].q[j];  // hold the initial pose
     long late = 0, missed = 0, resends = 0;
+    bool any_alive = true;  // some leg was alive at the previous tick
     std::vector<double> jitter_us;  // realtime: each tick's start after its due time
     bool dropped = false;
     const long ticks = s.ticks();
@@ -172,6 +175,23 @@ class SimulatorProcess {
         event(sensors.t, "drop", "the trunk is released");
       }
       run_faults(sensors.t, n, lockstep, alive, *plant, limp);
+      // Lockstep with every leg lost at once (the whole machine stalled past the lease): without a leg to wait
+      // for, the ticks would race ahead of the legs, which could then never answer a current tick and rejoin.
+      // Hold the tick until one is back (at most kAllLostWait, then go on and say so).
+      if (lockstep && any_alive) {
+        update_liveliness(sensors.t, alive, *plant, limp);
+        if (std::none_of(alive.begin(), alive.end(), [](bool a) { return a; })) {
+          const auto deadline = Clock::now() + kAllLostWait;
+          while (std::none_of(alive.begin(), alive.end(), [](bool a) { return a; }) && Clock::now() < deadline &&
+                 !stop_requested()) {
+            std::this_thread::sleep_for(1ms);
+            update_liveliness(sensors.t, alive, *plant, limp);
+          }
+          if (std::none_of(alive.begin(), alive.end(), [](bool a) { return a; }))
+            event(sensors.t, "all_legs_lost", "no leg came back within 2 s; the ticks go on without the legs");
+        }
+      }
+      any_alive = std::any_of(alive.begin(), alive.end(), [](bool a) { return a; });
       const auto t_pub = Clock::now();  // the round trip includes the fan-out
       publish_sensors(sensors, tick);
       latency_.fill(LegLatency{});

@@ -376,3 +376,4 @@ TEST(Distributed, PausedLegIsLostThenRejoinsAndTheRunCompletes) {
   EXPECT_NE(events.find(",leg_rejoined,RF"), std::string::npos) << events;
   EXPECT_EQ(rows_without_loop_us(dir + "/telemetry.csv").size(), 40u * 60u + 1u);
 }
+
