@@ -30,3 +30,4 @@ neuroloco_test(test_body_reflex
   LIBS neuroloco_reflex)
 add_subdirectory(orchestrator)
 add_subdirectory(system)
+add_subdirectory(docker)

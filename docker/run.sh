@@ -1,0 +1,122 @@
+#!/usr/bin/env bash
+# One experiment in containers, start to end (docker/README.md):
+#
+#   docker/run.sh [SCENARIO] [--fault|--no-fault] [--name NAME] [--set KEY=VALUE]... [--no-build]
+#
+# Makes the base image if it is missing (docker/make_base_image.sh), builds the image (cached), runs
+# docker/compose.yaml under a compose project of its own (so that runs at the same time do not meet) with
+#   up --abort-on-container-exit --exit-code-from orchestrator orchestrator
+# with docker/fault.sh following the run when the scenario has `faults:` (--fault forces it, --no-fault
+# leaves it out), saves each container's log (and logs/exit_codes.txt: how each ended) into the run
+# directory's logs/, and takes the project down (COMPOSE_PROJECT_NAME chooses the project's name).
+# SCENARIO is a path relative to the repository (default scenarios/flat.yaml); the run directory is
+# runs/NAME (default <scenario>-compose-<UTC time>; NEUROLOCO_RUNS moves the runs folder). Exits with the
+# orchestrator's status.
+set -euo pipefail
+source "$(dirname "$0")/lib.sh"
+
+scenario=scenarios/flat.yaml
+fault=auto
+name=""
+build=1
+orch_args=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --fault) fault=yes ;;
+    --no-fault) fault=no ;;
+    --name) name=$2; shift ;;
+    --set) orch_args+=(--set "$2"); shift ;;
+    --no-build) build=0 ;;
+    -h|--help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
+    -*) echo "run.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+    *) scenario=$1 ;;
+  esac
+  shift
+done
+[ -f "$repo_dir/$scenario" ] || { echo "run.sh: no scenario file $scenario in $repo_dir" >&2; exit 2; }
+[ ${#compose_cmd[@]} -gt 0 ] || { echo "run.sh: neither docker-compose nor the docker compose plugin is installed" >&2; exit 2; }
+
+t0=$(now_s)
+say() { echo "run.sh [+$(elapsed_since "$t0") s]: $*"; }
+
+# The scenario's faults (a `faults:` key with at least one entry, in the file or the files it builds on) decide
+# whether fault.sh runs; the orchestrator resolves the scenario itself.
+has_faults() {
+  local f=$1 base
+  grep -Eq '^faults:[[:space:]]*($|\[[[:space:]]*[^][:space:]])' "$f" && return 0
+  grep -Eq '^faults:' "$f" && return 1  # faults: [] (or null) overrides any base
+  base=$(sed -n 's/^base:[[:space:]]*\([^#[:space:]]*\).*/\1/p' "$f")
+  [ -n "$base" ] && [ -f "$(dirname "$f")/$base" ] && has_faults "$(dirname "$f")/$base"
+}
+if [ "$fault" = auto ]; then
+  if has_faults "$repo_dir/$scenario" || printf '%s\n' "${orch_args[@]:-}" | grep -q '^faults='; then fault=yes; else fault=no; fi
+fi
+
+if [ "$build" -eq 1 ]; then
+  bash "$docker_dir/make_base_image.sh" --tag "${BASE_IMAGE:-debian:bookworm}"
+  say "building the image ${NEUROLOCO_IMAGE:-neuroloco:latest} (docker/Dockerfile)"
+  tb=$(now_s)
+  compose build -q simulator
+  say "image built in $(elapsed_since "$tb") s"
+fi
+
+# A project of its own (COMPOSE_PROJECT_NAME if the caller chose one): its containers, network and volumes are
+# named after it and taken down with it.
+if [ -z "${COMPOSE_PROJECT_NAME:-}" ]; then
+  COMPOSE_PROJECT_NAME=$(echo "neuroloco_${name:-run}_$$_$(date +%s)" | tr 'A-Z' 'a-z' | tr -c 'a-z0-9_\n-' '_')
+fi
+export COMPOSE_PROJECT_NAME
+project=$COMPOSE_PROJECT_NAME
+[ -n "$name" ] || name="$(basename "$scenario" .yaml)-compose-$(date -u +%Y%m%d-%H%M%S)"
+runs=$(runs_dir)
+run="$runs/$name"
+if [ -e "$run" ]; then echo "run.sh: $run exists already" >&2; exit 2; fi
+export SCENARIO=$scenario RUN_NAME=$name NEUROLOCO_RUNS=$runs NEUROLOCO_USER="$(id -u):$(id -g)"
+ORCH_ARGS=$(printf '%q ' "${orch_args[@]:-}")
+[ ${#orch_args[@]} -gt 0 ] || ORCH_ARGS=""
+export ORCH_ARGS
+
+fault_pid=""
+finish() {
+  local rc=$?
+  trap - EXIT INT TERM
+  if [ -n "$fault_pid" ]; then kill "$fault_pid" 2>/dev/null || true; wait "$fault_pid" 2>/dev/null || true; fi
+  if [ -d "$run" ]; then
+    # Each container's log, named as a native run names its children's, and how each container ended (the six
+    # leave on the orchestrator's STOP: give them a moment).
+    mkdir -p "$run/logs"
+    local s id i
+    for i in $(seq 50); do [ -z "$(running_containers)" ] && break; sleep 0.1; done
+    : >"$run/logs/exit_codes.txt"
+    for s in simulator body_reflex leg_rf leg_rh leg_lf leg_lh orchestrator; do
+      id=$(container_of "$s")
+      [ -n "$id" ] || continue
+      docker logs "$id" >"$run/logs/$(process_of "$s").log" 2>&1 || true
+      docker inspect -f "$(process_of "$s") {{.State.Status}} {{.State.ExitCode}}" "$id" \
+        >>"$run/logs/exit_codes.txt" 2>/dev/null || true
+    done
+    say "containers: $(awk '{ printf "%s%s=%s", (NR > 1 ? " " : ""), $1, ($2 == "exited" ? $3 : $2) }' "$run/logs/exit_codes.txt")"
+  fi
+  compose down --volumes --remove-orphans --timeout 5 >/dev/null 2>&1 || true
+  say "project $project taken down"
+  exit "$rc"
+}
+trap finish EXIT
+trap 'exit 130' INT TERM
+
+say "project $project: $scenario${ORCH_ARGS:+ ($ORCH_ARGS)}, run directory $run$([ "$fault" = yes ] && echo ', with fault.sh')"
+if [ "$fault" = yes ]; then
+  bash "$docker_dir/fault.sh" watch --run "$run" &
+  fault_pid=$!
+fi
+tr=$(now_s)
+set +e
+up_options=()
+[ -t 1 ] || up_options+=(--no-color)
+compose up "${up_options[@]}" --abort-on-container-exit --exit-code-from orchestrator orchestrator
+rc=$?
+set -e
+say "compose run ended with status $rc after $(elapsed_since "$tr") s"
+if [ -n "$fault_pid" ]; then wait "$fault_pid" 2>/dev/null || true; fault_pid=""; fi
+echo "run directory: $run"
+exit "$rc"

@@ -1,0 +1,143 @@
+#!/usr/bin/env bash
+# compose_e2e (tests/docker/CMakeLists.txt): the docker-compose deployment end to end.
+#
+#   bash tests/docker/test_compose.sh [WORK_DIR]
+#
+# Makes the base image (docker/make_base_image.sh) and the image, then runs through docker/run.sh
+#   1. the flat experiment shortened to 6 s (hold_until is 4 s), and
+#   2. tests/docker/fault_short.yaml: RF killed at 6 s by docker/fault.sh, started again at 8 s, 12 s in all,
+# and checks each run directory: scenario.yaml, telemetry.csv with duration x control_rate rows, events.csv,
+# summary.json, figures/*.png, every container's exit status 0 (the six leave on the orchestrator's STOP); for
+# the fault run also leg_lost and then leg_rejoined of RF in events.csv, and the kill and the restart of leg_RF
+# in injections.csv. Exits 77 (skipped) when no Docker engine or no compose command is there. Every compose
+# project it makes is named neuroloco_test_<its pid>_... and taken down at its exit, whatever happens.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+source "$here/../../docker/lib.sh"
+work=${1:-$(mktemp -d /tmp/compose_e2e.XXXXXX)}
+
+t0=$(now_s)
+step() { echo "compose_e2e [+$(elapsed_since "$t0") s]: $*"; }
+skip() { echo "compose_e2e: SKIPPED: $*"; exit 77; }
+failures=0
+check() {  # description, command...
+  local what=$1
+  shift
+  if "$@"; then echo "  ok: $what"; else echo "  FAILED: $what"; failures=$((failures + 1)); fi
+}
+
+docker info >/dev/null 2>&1 || skip "no Docker engine answers (docker info failed); this test needs one (docker/README.md)"
+[ ${#compose_cmd[@]} -gt 0 ] || skip "neither docker-compose nor the docker compose plugin is installed"
+base=${BASE_IMAGE:-debian:bookworm}
+if ! docker image inspect "$base" >/dev/null 2>&1 && [ "$(id -u)" -ne 0 ]; then
+  skip "the base image $base is missing and making it (debootstrap) needs root"
+fi
+
+# Projects of this test: named after its pid. Projects of an earlier run of it whose process is gone (killed by
+# a timeout, say) are taken down too.
+prefix="neuroloco_test_$$"
+take_down() {  # project
+  COMPOSE_PROJECT_NAME=$1 compose down --volumes --remove-orphans --timeout 5 >/dev/null 2>&1 || true
+  local left
+  left=$(docker ps -aq --filter "label=com.docker.compose.project=$1")
+  [ -z "$left" ] || docker rm -f $left >/dev/null 2>&1 || true
+}
+projects_of_tests() {
+  docker ps -a --format '{{.Label "com.docker.compose.project"}}' | grep '^neuroloco_test_[0-9]*_' | sort -u || true
+}
+for p in $(projects_of_tests); do
+  pid=${p#neuroloco_test_}
+  pid=${pid%%_*}
+  kill -0 "$pid" 2>/dev/null || { echo "compose_e2e: taking down $p, left by an earlier run"; take_down "$p"; }
+done
+cleanup() {
+  local p
+  for p in $(projects_of_tests); do
+    case "$p" in "${prefix}"_*) take_down "$p" ;; esac
+  done
+  # No network of ours may stay behind either (a project whose containers were all removed).
+  docker network ls --format '{{.Name}}' | grep "^${prefix}_" | xargs -r docker network rm >/dev/null 2>&1 || true
+}
+trap cleanup EXIT
+
+rm -rf "$work"
+mkdir -p "$work"
+export NEUROLOCO_RUNS="$work/runs"
+
+step "base image"
+tb=$(now_s)
+bash "$docker_dir/make_base_image.sh" --tag "$base"
+step "base image ready in $(elapsed_since "$tb") s"
+step "image"
+tb=$(now_s)
+COMPOSE_PROJECT_NAME="${prefix}_build" compose build -q simulator
+step "image built in $(elapsed_since "$tb") s ($(docker image inspect -f '{{.Size}}' "${NEUROLOCO_IMAGE:-neuroloco:latest}" | awk '{ printf "%.2f GB", $1 / 1e9 }'))"
+
+# The checks every run directory passes.
+has_figures() { compgen -G "$1/figures/*.png" >/dev/null; }
+check_run_dir() {  # dir
+  local d=$1
+  check "scenario.yaml" test -s "$d/scenario.yaml"
+  check "telemetry.csv has duration x control_rate rows" /usr/bin/python3 - "$d" <<'EOF'
+import csv, sys, yaml
+d = sys.argv[1]
+s = yaml.safe_load(open(f"{d}/scenario.yaml"))
+want = round(float(s["duration"]) * float(s["control_rate"]))
+rows = list(csv.reader(open(f"{d}/telemetry.csv")))
+print(f"    telemetry.csv: {len(rows) - 1} rows, {want} expected (duration {s['duration']} s x {s['control_rate']} Hz)")
+sys.exit(0 if rows and rows[0][:2] == ["tick", "t"] and len(rows) - 1 == want else 1)
+EOF
+  check "events.csv" grep -q '^t,kind,detail' "$d/events.csv"
+  check "summary.json is JSON" /usr/bin/python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$d/summary.json"
+  check "figures/*.png" has_figures "$d"
+  check "every container exited 0" /usr/bin/python3 - "$d/logs/exit_codes.txt" <<'EOF'
+import sys
+lines = [l.split() for l in open(sys.argv[1]) if l.strip()]
+print("    containers: " + ", ".join(" ".join(l[:1] + l[2:]) for l in lines))
+names = {"simulator", "body_reflex", "leg_RF", "leg_RH", "leg_LF", "leg_LH", "orchestrator"}
+sys.exit(0 if {l[0] for l in lines} == names and all(l[1:] == ["exited", "0"] for l in lines) else 1)
+EOF
+}
+
+step "flat experiment, 6 s"
+tr=$(now_s)
+rc=0
+COMPOSE_PROJECT_NAME="${prefix}_flat" bash "$docker_dir/run.sh" scenarios/flat.yaml --no-build --name flat \
+  --set duration=6 || rc=$?
+step "flat run: status $rc, $(elapsed_since "$tr") s"
+check "the flat run's status is 0" test "$rc" -eq 0
+check_run_dir "$NEUROLOCO_RUNS/flat"
+
+step "fault experiment (tests/docker/fault_short.yaml)"
+tr=$(now_s)
+rc=0
+COMPOSE_PROJECT_NAME="${prefix}_fault" bash "$docker_dir/run.sh" tests/docker/fault_short.yaml --no-build \
+  --name fault || rc=$?
+step "fault run: status $rc, $(elapsed_since "$tr") s"
+check "the fault run's status is 0" test "$rc" -eq 0
+d="$NEUROLOCO_RUNS/fault"
+check_run_dir "$d"
+check "events.csv: leg_lost RF, then leg_rejoined RF" /usr/bin/python3 - "$d/events.csv" <<'EOF'
+import csv, sys
+ev = list(csv.DictReader(open(sys.argv[1])))
+for e in ev:
+    if e["kind"] in ("fault_due", "restart_due", "leg_lost", "leg_rejoined"):
+        print(f"    t={e['t']} {e['kind']} {e['detail']}")
+lost = [float(e["t"]) for e in ev if e["kind"] == "leg_lost" and e["detail"] == "RF"]
+back = [float(e["t"]) for e in ev if e["kind"] == "leg_rejoined" and e["detail"] == "RF"]
+sys.exit(0 if len(lost) == 1 and len(back) == 1 and lost[0] < back[0] else 1)
+EOF
+check "injections.csv: kill leg_RF, then restart leg_RF" /usr/bin/python3 - "$d/injections.csv" <<'EOF'
+import sys
+lines = [l.strip() for l in open(sys.argv[1]) if l.strip()]
+print("    " + "\n    ".join(lines))
+rows = [l.split(",") for l in lines[1:]]
+ok = (lines[0] == "wall_ns,action,process" and [r[1:] for r in rows] == [["kill", "leg_RF"], ["restart", "leg_RF"]]
+      and int(rows[0][0]) < int(rows[1][0]))
+sys.exit(0 if ok else 1)
+EOF
+
+left=$(for p in "${prefix}_flat" "${prefix}_fault"; do docker ps -q --filter "label=com.docker.compose.project=$p"; done)
+check "no container left running" test -z "$left"
+step "done: $failures check(s) failed (run directories in $NEUROLOCO_RUNS)"
+[ "$failures" -eq 0 ]
