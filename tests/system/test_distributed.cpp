@@ -295,7 +295,7 @@ TEST(Distributed, EachLegSubscribesOnlyToItsOwnTopics) {
       {"leg_LF", {{"leg/LF/sensor", "reflex/LF", "run/control"}, {"leg/LF/command", "run/status"}}},
       {"leg_LH", {{"leg/LH/sensor", "reflex/LH", "run/control"}, {"leg/LH/command", "run/status"}}},
   };
-  // Wait until discovery has reported every leg's full set of endpoints (or 15 s).
+  // Wait until discovery has reported every process's endpoints (or 15 s).
   const auto deadline = std::chrono::steady_clock::now() + 15s;
   bool complete = false;
   while (!complete && std::chrono::steady_clock::now() < deadline) {
@@ -303,6 +303,9 @@ TEST(Distributed, EachLegSubscribesOnlyToItsOwnTopics) {
     for (const auto& [name, e] : expected)
       complete = complete && watcher.topics(name, true).size() >= e.first.size() &&
                  watcher.topics(name, false).size() >= e.second.size();
+    // ... and the simulator's and the reflex's (started last: on a loaded machine they come later).
+    complete = complete && watcher.topics("simulator", true).count("leg/RF/command") &&
+               watcher.topics("body_reflex", true).size() >= 2;
     std::this_thread::sleep_for(50ms);
   }
   std::this_thread::sleep_for(300ms);  // anything more would have shown up by now
