@@ -73,6 +73,7 @@ run="$runs/$name"
 if [ -e "$run" ]; then echo "run.sh: $run exists already" >&2; exit 2; fi
 export SCENARIO=$scenario RUN_NAME=$name NEUROLOCO_RUNS=$runs NEUROLOCO_USER="$(id -u):$(id -g)"
 ORCH_ARGS=$(printf '%q ' "${orch_args[@]:-}")
+ORCH_ARGS=${ORCH_ARGS% }
 [ ${#orch_args[@]} -gt 0 ] || ORCH_ARGS=""
 export ORCH_ARGS
 
