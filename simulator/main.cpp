@@ -178,18 +178,15 @@ class SimulatorProcess {
       // Lockstep with every leg lost at once (the whole machine stalled past the lease): without a leg to wait
       // for, the ticks would race ahead of the legs, which could then never answer a current tick and rejoin.
       // Hold the tick until one is back (at most kAllLostWait, then go on and say so).
-      if (lockstep && any_alive) {
+      auto some_alive = [&] {
         update_liveliness(sensors.t, alive, *plant, limp);
-        if (std::none_of(alive.begin(), alive.end(), [](bool a) { return a; })) {
-          const auto deadline = Clock::now() + kAllLostWait;
-          while (std::none_of(alive.begin(), alive.end(), [](bool a) { return a; }) && Clock::now() < deadline &&
-                 !stop_requested()) {
-            std::this_thread::sleep_for(1ms);
-            update_liveliness(sensors.t, alive, *plant, limp);
-          }
-          if (std::none_of(alive.begin(), alive.end(), [](bool a) { return a; }))
-            event(sensors.t, "all_legs_lost", "no leg came back within 2 s; the ticks go on without the legs");
-        }
+        return std::any_of(alive.begin(), alive.end(), [](bool a) { return a; });
+      };
+      if (lockstep && any_alive && !some_alive()) {
+        const auto deadline = Clock::now() + kAllLostWait;
+        while (!some_alive() && Clock::now() < deadline && !stop_requested()) std::this_thread::sleep_for(1ms);
+        if (!some_alive())
+          event(sensors.t, "all_legs_lost", "no leg came back within 2 s; the ticks go on without the legs");
       }
       any_alive = std::any_of(alive.begin(), alive.end(), [](bool a) { return a; });
       const auto t_pub = Clock::now();  // the round trip includes the fan-out

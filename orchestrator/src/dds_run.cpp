@@ -26,6 +26,11 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
+const std::vector<std::string>& process_names() {
+  static const std::vector<std::string> names{"simulator", "body_reflex", "leg_RF", "leg_RH", "leg_LF", "leg_LH"};
+  return names;
+}
+
 namespace {
 
 // Wall time without a telemetry row after which a running run counts as stalled.
@@ -76,15 +81,15 @@ std::string failed_child(const Child& c) {
 RunOutcome& end_attached(Recorder& rec, std::uint64_t run, RunOutcome& out) {
   std::map<std::string, bool> stopped;
   const auto t_stop = Clock::now();
-  while (seconds_since(t_stop) < 3.0 && stopped.size() < 6) {
+  while (seconds_since(t_stop) < 3.0 && stopped.size() < process_names().size()) {
     msg::ProcessStatus st;
     while (dds::take_one(rec.status, st))
       if (st.state() == msg::STATUS_STOPPED && st.run() == run) stopped[st.name()] = true;
     dds::wait_for_data(rec.ws, 20ms);
   }
   std::string missing;
-  for (const auto& name : {"simulator", "body_reflex", "leg_RF", "leg_RH", "leg_LF", "leg_LH"})
-    if (!stopped[name]) missing += (missing.empty() ? "" : ", ") + std::string(name);
+  for (const auto& name : process_names())
+    if (!stopped[name]) missing += (missing.empty() ? "" : ", ") + name;
   if (!missing.empty())
     std::fprintf(stderr, "orchestrator: no STOPPED status within 3 s from %s (their containers may still run)\n",
                  missing.c_str());
@@ -99,11 +104,6 @@ struct ChildrenGuard {
 };
 
 }  // namespace
-
-const std::vector<std::string>& process_names() {
-  static const std::vector<std::string> names{"simulator", "body_reflex", "leg_RF", "leg_RH", "leg_LF", "leg_LH"};
-  return names;
-}
 
 RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, Progress& progress) {
   RunOutcome out;

@@ -28,12 +28,8 @@ std::string first_fault_field(const std::string& summary, const std::string& key
   return v;
 }
 
-// Rows of events.csv as "t,kind,detail" (without the wall-clock column).
-std::vector<std::string> events_without_wall(const std::string& dir) {
-  std::vector<std::string> out;
-  for (const auto& row : rows_without_loop_us(dir + "/events.csv")) out.push_back(row);
-  return out;
-}
+// Rows of events.csv as "t,kind,detail" (without the wall-clock column, its last).
+std::vector<std::string> events_without_wall(const std::string& dir) { return rows_without_loop_us(dir + "/events.csv"); }
 
 // One column of telemetry.csv by header name.
 std::vector<std::string> column(const std::string& dir, const std::string& name) {
