@@ -234,6 +234,66 @@ def draw_x(ax, run, label=True):
     mark_events(ax, run, False)
 
 
+STAGE_COLOURS = {"approach": "tab:blue", "climb": "tab:orange", "cross": "tab:green"}
+
+
+def mark_stages(ax, run, label=True):
+    """Shades the obstacle stages (summary.json "obstacle"; obstacle_analysis.hpp) of a run that has a box."""
+    ob = run.summary.get("obstacle") or {}
+    for st in ob.get("stages", []):
+        if st.get("start_s") is None or st.get("end_s") is None:
+            continue
+        name = st["name"] + ("" if st.get("reached") else " (unfinished)")
+        ax.axvspan(st["start_s"], st["end_s"], color=STAGE_COLOURS.get(st["name"], "0.5"), alpha=0.10, lw=0,
+                   label=name if label else None)
+
+
+def obstacle_title(run):
+    ob = run.summary.get("obstacle") or {}
+    box = ob.get("box", {})
+    head = f"{fmt(box.get('height_m', 0) * 1000, '{:.0f}')} mm box, x {fmt(box.get('near_x'), '{:.2f}')}-" \
+           f"{fmt(box.get('far_x'), '{:.2f}')} m: "
+    if ob.get("crossed"):
+        return head + f"crossed {fmt(ob.get('cross_after_drop_s'), '{:.1f}')} s after the drop"
+    return head + f"not crossed (furthest x {fmt(ob.get('x_max'), '{:.2f}')} m, target {fmt(ob.get('target_x'), '{:.2f}')} m)"
+
+
+def draw_obstacle(run, path):
+    """x with the box and the target, pitch and roll, the stages shaded: the paper's Fig. 6 quantities."""
+    ob = run.summary["obstacle"]
+    box = ob.get("box", {})
+    fig, axs = plt.subplots(3, 1, figsize=(11, 6.5), sharex=True)
+    draw_x(axs[0], run)
+    axs[0].axhspan(box.get("near_x"), box.get("far_x"), color="0.5", alpha=0.2, lw=0, label="box (x extent)")
+    axs[0].axhline(ob.get("target_x"), color="k", ls="--", lw=0.8, label="target: far face + margin")
+    draw_angle(axs[1], run, "pitch")
+    draw_angle(axs[2], run, "roll")
+    for a in axs:
+        mark_stages(a, run, a is axs[0])
+        a.grid(alpha=0.3)
+    axs[0].legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), fontsize=7, frameon=False)
+    axs[0].set_title(f"Obstacle: {obstacle_title(run)}", fontsize=9)
+    axs[2].set_xlabel("time (s)")
+    return finish(fig, path)
+
+
+def obstacle_rows(run, with_name=False):
+    ob = run.summary.get("obstacle") or {}
+    rows = []
+    for st in ob.get("stages", []):
+        rows.append(("| " + run.name + " " if with_name else "") +
+                    f"| {st['name']}{'' if st.get('reached') else ' (unfinished)'} | "
+                    f"{fmt(st.get('start_s'), '{:.1f}')}-{fmt(st.get('end_s'), '{:.1f}')} | {fmt(st.get('dx_m'), '{:.2f}')} | "
+                    f"{fmt(st.get('roll_mean'))} +- {fmt(st.get('roll_std'))} ({fmt(st.get('roll_max_abs'))}) | "
+                    f"{fmt(st.get('pitch_mean'))} +- {fmt(st.get('pitch_std'))} ({fmt(st.get('pitch_max_abs'))}) | "
+                    f"{fmt(st.get('yaw_max_abs'), '{:.2f}')} | {fmt(st.get('z_min'))}-{fmt(st.get('z_max'))} |")
+    return rows
+
+
+OBSTACLE_HEADER = ("| stage | t (s) | dx (m) | roll mean +- std (max abs) | pitch mean +- std (max abs) | max abs yaw "
+                   "| trunk z (m) |", "|---|---|---|---|---|---|---|")
+
+
 def finish(fig, path, layout=True):
     if layout:
         fig.tight_layout()
@@ -310,6 +370,8 @@ def draw_run(run):
     ax.set_xlabel("time (s)")
     ax.grid(alpha=0.3)
     out["displacement"] = finish(fig, os.path.join(fig_dir, "displacement.png"))
+    if run.summary.get("obstacle"):
+        out["obstacle"] = draw_obstacle(run, os.path.join(fig_dir, "obstacle.png"))
     return out
 
 
@@ -399,6 +461,8 @@ def summary_tables(run):
             f"{g.get('strides_in_window', {}).get(leg)} | {g.get('contact_flickers_ignored', {}).get(leg)} | "
             f"{fmt(ln.get('gamma_mean', {}).get(leg))} [{fmt(ln.get('gamma_min', {}).get(leg))}, "
             f"{fmt(ln.get('gamma_max', {}).get(leg))}] |")
+    if s.get("obstacle"):
+        out += ["", f"Obstacle: {obstacle_title(run)}.", ""] + list(OBSTACLE_HEADER) + obstacle_rows(run)
     ck = g.get("checks", {})
     if ck:
         out += ["", "Issue 5 requirement checks: " + ", ".join(f"{k} {yes(v)}" for k, v in ck.items()) + "."]
@@ -419,7 +483,8 @@ def write_report(run, figs):
     lines.append("")
     captions = {"gait_diagram": "Gait diagram (stance black)", "gait_diagram_last5": "Gait diagram, last 5 s",
                 "gamma": "Feedback gains", "relative_phase": "Relative phases",
-                "attitude": "Roll and pitch", "displacement": "Forward displacement"}
+                "attitude": "Roll and pitch", "displacement": "Forward displacement",
+                "obstacle": "Obstacle stages"}
     for key, path in figs.items():
         lines.append(f"![{captions.get(key, key)}]({os.path.relpath(path, run.dir)})")
         lines.append("")
@@ -441,6 +506,14 @@ def write_compare_report(runs, paths, out_dir):
                      f"{fmt(m.get('distance_m'))} | {fmt(st.get('max_abs_roll'))} | {fmt(st.get('max_abs_pitch'))} | "
                      f"{'yes' if st.get('fell') else 'no'} |")
     lines.append("")
+    with_box = [r for r in runs if r.summary.get("obstacle")]
+    if with_box:
+        lines += ["Obstacle, stage by stage (approach: until the fore hips reach the box; climb: until the hind hips "
+                  "pass its near face; cross: until the trunk is past the far face by the margin):", "",
+                  "| run " + OBSTACLE_HEADER[0], "|---" + OBSTACLE_HEADER[1]]
+        for r in with_box:
+            lines += obstacle_rows(r, with_name=True)
+        lines += [""] + [f"- {r.name}: {obstacle_title(r)}" for r in with_box] + [""]
     for key, p in paths.items():
         lines += [f"![{key}]({os.path.relpath(p, out_dir)})", ""]
     path = os.path.join(out_dir, "compare.md")

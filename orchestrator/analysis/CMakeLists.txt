@@ -5,6 +5,7 @@ add_library(neuroloco_analysis
   src/json.cpp
   src/summary_json.cpp
   src/fault_analysis.cpp
+  src/obstacle_analysis.cpp
 )
 target_include_directories(neuroloco_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # neuroloco_common for the declared-once parameter table of the analysis options.

@@ -1,4 +1,5 @@
 #include "analysis/fault_analysis.hpp"
+#include "analysis/obstacle_analysis.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -146,9 +147,12 @@ std::vector<FaultResult> analyze_faults(const GaitSummary& gait, const std::vect
 }
 
 GaitSummary analyze_run_dir(const std::string& dir, const AnalysisOptions& opt) {
-  GaitSummary g = analyze(read_telemetry_csv((fs::path(dir) / "telemetry.csv").string()), opt);
+  const Telemetry tel = read_telemetry_csv((fs::path(dir) / "telemetry.csv").string());
+  GaitSummary g = analyze(tel, opt);
   g.faults = analyze_faults(g, read_events_csv((fs::path(dir) / "events.csv").string()),
                             read_injections_csv((fs::path(dir) / "injections.csv").string()));
+  ObstacleBox box;
+  if (read_obstacle_box((fs::path(dir) / "scenario.yaml").string(), box)) g.obstacle = analyze_obstacle(tel, g, box);
   return g;
 }
 

@@ -131,6 +131,13 @@ const ParamTable<AnalysisOptions>& analysis_param_table() {
           {"fall_angle_rad", &O::fall_angle_rad, 0.5, 0.0, 3.2, "rad", "fallen when |roll| or |pitch| exceeds this"},
           {"fall_z_m", &O::fall_z_m, 0.10, -10.0, 10.0, "m",
            "fallen when the trunk height z is below this (trunk corners touch the ground at about 0.08 m)"},
+          // Obstacle (obstacle_analysis.hpp)
+          {"obstacle_hip_dx_m", &O::obstacle_hip_dx_m, 0.25, 0.0, 2.0, "m",
+           "the hips' x offset from the trunk origin (robots/laikago_like.urdf: 0.25): where the climb begins and ends"},
+          {"obstacle_cross_margin_m", &O::obstacle_cross_margin_m, 0.30, 0.0, 10.0, "m",
+           "crossed when the trunk origin is this far past the box's far face"},
+          {"obstacle_max_time_s", &O::obstacle_max_time_s, 40.0, 0.0, 3600.0, "s",
+           "crossed only within this time after the drop"},
       },
       [](const O& o) {
         if (!(o.hind_lag_min <= o.hind_lag_max))

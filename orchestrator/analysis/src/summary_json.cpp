@@ -146,6 +146,45 @@ Json summary_to_json(const GaitSummary& s) {
   }
   root.set("faults", faults);
 
+  if (s.obstacle.present) {
+    const ObstacleResult& ob = s.obstacle;
+    Json j = Json::object();
+    Json box = Json::object();
+    box.set("near_x", ob.box.near_x);
+    box.set("far_x", ob.box.far_x);
+    box.set("height_m", ob.box.height);
+    j.set("box", box);
+    j.set("target_x", ob.target_x);
+    j.set("crossed", ob.crossed);
+    j.set("cross_t", ob.cross_t);
+    j.set("cross_after_drop_s", ob.cross_after_drop_s);
+    j.set("x_max", ob.x_max);
+    j.set("fell", ob.fell);
+    Json stages = Json::array();
+    for (const ObstacleStage& st : ob.stages) {
+      Json g = Json::object();
+      g.set("name", st.name);
+      g.set("start_s", st.start_s);
+      g.set("end_s", st.end_s);
+      g.set("reached", st.reached);
+      g.set("dx_m", st.dx_m);
+      g.set("roll_mean", st.roll_mean);
+      g.set("roll_std", st.roll_std);
+      g.set("roll_max_abs", st.roll_max_abs);
+      g.set("pitch_mean", st.pitch_mean);
+      g.set("pitch_std", st.pitch_std);
+      g.set("pitch_max_abs", st.pitch_max_abs);
+      g.set("yaw_max_abs", st.yaw_max_abs);
+      g.set("z_min", st.z_min);
+      g.set("z_max", st.z_max);
+      stages.push_back(g);
+    }
+    j.set("stages", stages);
+    root.set("obstacle", j);
+  } else {
+    root.set("obstacle", Json());
+  }
+
   Json an = Json::object();
   an.set("drop_s", s.drop_s);
   an.set("end_s", s.end_s);
@@ -236,6 +275,19 @@ std::string human_summary(const GaitSummary& s) {
          fmt(f.detection_ms, "%.0f") + " ms, rejoined at " + fmt(f.rejoin_t, "%.2f") + " s, " +
          (f.recovered ? "stable again " + fmt(f.recovery_s, "%.2f") + " s after the rejoin" : std::string("not stable again")) +
          (f.fell ? ", FELL" : ", no fall") + "\n";
+  if (s.obstacle.present) {
+    const ObstacleResult& ob = s.obstacle;
+    o += "obstacle: " + fmt(ob.box.height * 1000, "%.0f") + " mm box at x " + fmt(ob.box.near_x, "%.2f") + "-" +
+         fmt(ob.box.far_x, "%.2f") + " m: " +
+         (ob.crossed ? "CROSSED " + fmt(ob.cross_after_drop_s, "%.1f") + " s after the drop"
+                     : "not crossed (furthest x " + fmt(ob.x_max, "%.2f") + " m, target " + fmt(ob.target_x, "%.2f") +
+                           ")") +
+         "; stages:";
+    for (const ObstacleStage& st : ob.stages)
+      o += " " + st.name + (st.reached ? "" : " (unfinished)") + " " + fmt(st.end_s - st.start_s, "%.1f") +
+           " s, max |pitch| " + fmt(st.pitch_max_abs, "%.2f") + ";";
+    o += "\n";
+  }
   return o;
 }
 

@@ -37,7 +37,8 @@ std::vector<Injection> read_injections_csv(const std::string& path);
 std::vector<FaultResult> analyze_faults(const GaitSummary& gait, const std::vector<RunEvent>& events,
                                         const std::vector<Injection>& injections);
 
-// The gait analysis of a run directory: telemetry.csv, then the faults from events.csv and injections.csv.
+// The gait analysis of a run directory: telemetry.csv, then the faults from events.csv and injections.csv, and
+// the obstacle (obstacle_analysis.hpp) when scenario.yaml has one.
 GaitSummary analyze_run_dir(const std::string& dir, const AnalysisOptions& opt = default_analysis_options());
 
 }  // namespace neuroloco::analysis

@@ -60,6 +60,10 @@ struct AnalysisOptions {
   // Stability
   double fall_angle_rad;       // fallen when |roll| or |pitch| exceeds this (rad)
   double fall_z_m;             // fallen when the trunk origin's height z drops below this (m)
+  // Obstacle (obstacle_analysis.hpp)
+  double obstacle_hip_dx_m;        // the hips' x offset from the trunk origin (m)
+  double obstacle_cross_margin_m;  // crossed when the trunk is this far past the box's far face (m)
+  double obstacle_max_time_s;      // ... within this time after the drop (s)
 };
 
 // Section "analysis": declared once with defaults, ranges, units and meaning (AnalysisOptions above).
@@ -191,6 +195,34 @@ struct FaultResult {
   bool fell = false;
 };
 
+// The obstacle experiment: what obstacle_analysis.hpp measures (definitions there).
+struct ObstacleBox {
+  double near_x = kNaN, far_x = kNaN, height = kNaN;  // m
+};
+
+struct ObstacleStage {
+  std::string name;  // approach, climb, cross
+  double start_s = kNaN, end_s = kNaN;
+  bool reached = false;  // the stage's end condition was met (else it ends at the run's end or the fall)
+  double dx_m = kNaN;
+  double roll_mean = kNaN, roll_std = kNaN, roll_max_abs = kNaN;
+  double pitch_mean = kNaN, pitch_std = kNaN, pitch_max_abs = kNaN;
+  double yaw_max_abs = kNaN;
+  double z_min = kNaN, z_max = kNaN;
+};
+
+struct ObstacleResult {
+  bool present = false;  // the scenario had a box
+  ObstacleBox box;
+  double target_x = kNaN;           // far face + margin: where the trunk must get to
+  double x_max = kNaN;              // the furthest the trunk got (m)
+  double cross_t = kNaN;            // first tick with x >= target_x (absolute time; NaN: never)
+  double cross_after_drop_s = kNaN;
+  bool crossed = false;             // within obstacle_max_time_s of the drop and without a fall
+  bool fell = false;                // the gait analysis's fall, anywhere in the run
+  std::vector<ObstacleStage> stages;
+};
+
 struct GaitSummary {
   AnalysisOptions options;
   bool has_drop = false;  // some tick is in the running phase
@@ -209,6 +241,7 @@ struct GaitSummary {
   Stability stability;
   Learning learning;
   std::vector<FaultResult> faults;  // filled by analyze_faults (fault_analysis.hpp); empty without faults
+  ObstacleResult obstacle;          // filled by analyze_obstacle (obstacle_analysis.hpp); present = false without
 };
 
 // Whether the window [a, b] is stable (step 5 above) in an analysed run.
