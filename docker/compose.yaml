@@ -18,6 +18,9 @@
 #   NEUROLOCO_DOMAIN  DDS domain id (default 0; each compose project has a network of its own)
 #   NEUROLOCO_IMAGE   image tag (default neuroloco:latest); BASE_IMAGE the image it builds FROM (debian:bookworm)
 #   NEUROLOCO_USER    uid:gid the orchestrator writes the run directory as (default 0:0)
+#   NEUROLOCO_IMPAIR  impaired links, as the scenario key impair ("delay_ms=5,loss=0.01,seed=1"), with
+#   NEUROLOCO_LINK_TRANSPORT=impaired: the simulator and the four legs send through the impaired UDPv4 transport
+#                     (docs/distributed.md); docker/run.sh sets both from the scenario's impair or --set impair=
 # Works with docker-compose 1.29 (the unversioned Compose Specification) and with `docker compose` v2.
 
 x-process: &process
@@ -30,9 +33,19 @@ x-process: &process
     # UDPv4 only (no shared memory between containers), multicast discovery: see the file.
     FASTRTPS_DEFAULT_PROFILES_FILE: /src/docker/fastdds_profile.xml
 
+# Both ends of every leg's link, the simulator and the legs, may send through the impaired transport (as a
+# native run with the scenario key impair does); the body reflex and the orchestrator never do. Empty: the
+# profile's transport.
+x-link-process: &link_process
+  <<: *process
+  environment:
+    <<: *environment
+    NEUROLOCO_TRANSPORT: ${NEUROLOCO_LINK_TRANSPORT:-}
+    NEUROLOCO_IMPAIR: ${NEUROLOCO_IMPAIR:-}
+
 services:
   simulator:
-    <<: *process
+    <<: *link_process
     build:
       context: ..
       dockerfile: docker/Dockerfile
@@ -43,16 +56,16 @@ services:
     <<: *process
     command: ["body_reflex"]
   leg_rf:
-    <<: *process
+    <<: *link_process
     command: ["leg_controller", "--leg", "RF"]
   leg_rh:
-    <<: *process
+    <<: *link_process
     command: ["leg_controller", "--leg", "RH"]
   leg_lf:
-    <<: *process
+    <<: *link_process
     command: ["leg_controller", "--leg", "LF"]
   leg_lh:
-    <<: *process
+    <<: *link_process
     command: ["leg_controller", "--leg", "LH"]
   orchestrator:
     <<: *process

@@ -7,8 +7,9 @@
 # docker/compose.yaml under a compose project of its own (so that runs at the same time do not meet) with
 #   up --abort-on-container-exit --exit-code-from orchestrator orchestrator
 # with docker/fault.sh following the run when the scenario has `faults:` (--fault forces it, --no-fault
-# leaves it out), saves each container's log (and logs/exit_codes.txt: how each ended) into the run
-# directory's logs/, and takes the project down (COMPOSE_PROJECT_NAME chooses the project's name).
+# leaves it out), with the links of the simulator and the legs impaired when the scenario (or --set impair=)
+# has an `impair:` spec (NEUROLOCO_LINK_TRANSPORT=impaired and NEUROLOCO_IMPAIR in their containers), saves
+# each container's log (and logs/exit_codes.txt: how each ended) into the run directory's logs/, and takes the project down (COMPOSE_PROJECT_NAME chooses the project's name).
 # SCENARIO is a path relative to the repository (default scenarios/flat.yaml); the run directory is
 # runs/NAME (default <scenario>-compose-<UTC time>; NEUROLOCO_RUNS moves the runs folder). Exits with the
 # orchestrator's status.
@@ -48,6 +49,31 @@ has_faults() {
   base=$(sed -n 's/^base:[[:space:]]*\([^#[:space:]]*\).*/\1/p' "$f")
   [ -n "$base" ] && [ -f "$(dirname "$f")/$base" ] && has_faults "$(dirname "$f")/$base"
 }
+# The scenario's impair spec (--set impair= wins over the file, the file over its base): the containers of the
+# simulator and the legs are started with it, as a native run starts those processes.
+impair_of() {
+  local f=$1 base line
+  line=$(grep -E '^impair:' "$f" | tail -1 || true)
+  if [ -n "$line" ]; then
+    line=${line#impair:}
+    line=${line%%#*}
+    echo "$line" | sed -e 's/^[[:space:]]*//' -e 's/[[:space:]]*$//' -e "s/^[\"']//" -e "s/[\"']\$//"
+    return
+  fi
+  base=$(sed -n 's/^base:[[:space:]]*\([^#[:space:]]*\).*/\1/p' "$f")
+  [ -n "$base" ] && [ -f "$(dirname "$f")/$base" ] && impair_of "$(dirname "$f")/$base"
+  return 0
+}
+impair=$(impair_of "$repo_dir/$scenario")
+for a in "${orch_args[@]:-}"; do
+  case "$a" in impair=*) impair=${a#impair=} ;; esac
+done
+if [ -n "$impair" ]; then
+  export NEUROLOCO_LINK_TRANSPORT=impaired NEUROLOCO_IMPAIR=$impair
+else
+  export NEUROLOCO_LINK_TRANSPORT="" NEUROLOCO_IMPAIR=""
+fi
+
 if [ "$fault" = auto ]; then
   if has_faults "$repo_dir/$scenario" || printf '%s\n' "${orch_args[@]:-}" | grep -q '^faults='; then fault=yes; else fault=no; fi
 fi
@@ -105,7 +131,7 @@ finish() {
 trap finish EXIT
 trap 'exit 130' INT TERM
 
-say "project $project: $scenario${ORCH_ARGS:+ ($ORCH_ARGS)}, run directory $run$([ "$fault" = yes ] && echo ', with fault.sh')"
+say "project $project: $scenario${ORCH_ARGS:+ ($ORCH_ARGS)}, run directory $run$([ "$fault" = yes ] && echo ', with fault.sh')$([ -n "$impair" ] && echo ", links impaired ($impair)")"
 if [ "$fault" = yes ]; then
   bash "$docker_dir/fault.sh" watch --run "$run" &
   fault_pid=$!

@@ -149,8 +149,9 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
     if (exe == "leg_controller") argv_of[name].insert(argv_of[name].end(), {"--leg", name.substr(4)});
   }
   if (o.attach && !s.run.impair.empty())
-    std::fprintf(stderr, "orchestrator: impair = '%s' is not applied: attached, the processes are not started here "
-                         "(set NEUROLOCO_TRANSPORT=impaired and NEUROLOCO_IMPAIR where they are)\n",
+    std::fprintf(stderr, "orchestrator: impair = '%s' is recorded but not applied here: attached, the processes were "
+                         "started elsewhere and are impaired only if they run with NEUROLOCO_TRANSPORT=impaired and "
+                         "NEUROLOCO_IMPAIR (docker/run.sh starts the containers so)\n",
                  s.run.impair.c_str());
   try {
     if (!o.attach)

@@ -6,10 +6,13 @@
 # Makes the base image (docker/make_base_image.sh) and the image, then runs through docker/run.sh
 #   1. the flat experiment shortened to 6 s (hold_until is 4 s), and
 #   2. tests/docker/fault_short.yaml: RF killed at 6 s by docker/fault.sh, started again at 8 s, 12 s in all,
+#   3. the flat experiment shortened to 6 s with the links impaired (--set impair=delay_ms=4,loss=0.05,seed=7),
 # and checks each run directory: scenario.yaml, telemetry.csv with duration x control_rate rows, events.csv,
 # summary.json, figures/*.png, every container's exit status 0 (the six leave on the orchestrator's STOP); for
 # the fault run also leg_lost and then leg_rejoined of RF in events.csv, and the kill and the restart of leg_RF
-# in injections.csv. Exits 77 (skipped) when no Docker engine or no compose command is there. Every compose
+# in injections.csv; for the impaired run that the tick's round trip (loop_us p50) grew by at least twice the
+# delay over the plain run's, that the containers' transports dropped the configured share of datagrams, and that
+# the body reflex's was not impaired. Exits 77 (skipped) when no Docker engine or no compose command is there. Every compose
 # project it makes is named neuroloco_test_<its pid>_... and taken down at its exit, whatever happens.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -137,7 +140,39 @@ ok = (lines[0] == "wall_ns,action,process" and [r[1:] for r in rows] == [["kill"
 sys.exit(0 if ok else 1)
 EOF
 
-left=$(for p in "${prefix}_flat" "${prefix}_fault"; do docker ps -q --filter "label=com.docker.compose.project=$p"; done)
+step "impaired links, 6 s (delay 4 ms, loss 5 %)"
+tr=$(now_s)
+rc=0
+COMPOSE_PROJECT_NAME="${prefix}_impaired" bash "$docker_dir/run.sh" scenarios/flat.yaml --no-build --name impaired \
+  --set duration=6 --set impair=delay_ms=4,loss=0.05,seed=7 || rc=$?
+step "impaired run: status $rc, $(elapsed_since "$tr") s"
+check "the impaired run's status is 0" test "$rc" -eq 0
+d="$NEUROLOCO_RUNS/impaired"
+check_run_dir "$d"
+check "impaired: round trip +2 x 4 ms, 5 % of the datagrams dropped, the body reflex unimpaired" \
+  /usr/bin/python3 - "$NEUROLOCO_RUNS/flat" "$d" <<'EOF'
+import json, math, re, sys
+plain, imp = sys.argv[1:3]
+p50 = lambda d: json.load(open(f"{d}/summary.json"))["timing"]["loop_us_p50"]
+grow = p50(imp) - p50(plain)
+print(f"    loop_us p50: {p50(plain):.0f} plain, {p50(imp):.0f} impaired (+{grow / 1000:.2f} ms; at least 7.6 expected)")
+sent = dropped = 0
+for p in ("simulator", "leg_RF", "leg_RH", "leg_LF", "leg_LH"):
+    m = re.search(r"impaired transport: sent (\d+), dropped (\d+)", open(f"{imp}/logs/{p}.log").read())
+    if not m:
+        print(f"    {p}: no impaired transport's count in its log")
+        sys.exit(1)
+    sent += int(m[1])
+    dropped += int(m[2])
+sigma = math.sqrt(0.05 * 0.95 / max(sent, 1))
+print(f"    datagrams: {sent} sent, {dropped / max(sent, 1):.4f} dropped (0.05 +- {4.5 * sigma:.4f})")
+reflex = "impaired" in open(f"{imp}/logs/body_reflex.log").read()
+plain_sim = "impaired" in open(f"{plain}/logs/simulator.log").read()
+ok = 2 * 4000 * 0.95 <= grow <= 2 * 4000 + 50000 and sent > 1000 and abs(dropped / sent - 0.05) <= 4.5 * sigma
+sys.exit(0 if ok and not reflex and not plain_sim else 1)
+EOF
+
+left=$(for p in "${prefix}_flat" "${prefix}_fault" "${prefix}_impaired"; do docker ps -q --filter "label=com.docker.compose.project=$p"; done)
 check "no container left running" test -z "$left"
 step "done: $failures check(s) failed (run directories in $NEUROLOCO_RUNS)"
 [ "$failures" -eq 0 ]
