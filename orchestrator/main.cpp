@@ -150,6 +150,7 @@ int bench_rate(double duration, double start, int steps, bool load) {
     spinner = ::fork();
     if (spinner == 0) {
       ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      reset_to_normal_scheduling();  // the load competes as an ordinary process, whatever --rt-priority says
       for (volatile unsigned long i = 0;; i = i + 1) {
       }
     }
@@ -242,6 +243,14 @@ int main(int argc, char** argv) {
   run->add_option("--discovery-timeout", o.discovery_timeout, "seconds to wait for every process to be discovered")
       ->check(CLI::Range(1.0, 600.0));
   run->add_flag("!--no-figures", o.report, "do not draw the figures");
+  int rt_priority = 0;
+  const auto add_rt_priority = [&](CLI::App* sub) {
+    sub->add_option("--rt-priority", rt_priority,
+                    "run the orchestrator and every process it starts with real-time priority (SCHED_FIFO) N, 1-99; "
+                    "needs root or CAP_SYS_NICE (docs/performance.md)")
+        ->check(CLI::Range(1, 99));
+  };
+  add_rt_priority(run);
   run->add_flag("--attach", o.attach,
                 "start no process: wait for the six processes started by others (docker-compose), run and record "
                 "the scenario, and end the run with STOP; the scenario's faults are then injected from outside "
@@ -267,6 +276,8 @@ int main(int argc, char** argv) {
   rate->add_option("--start", rate_start, "the first rate tried, doubled until late (Hz)")->check(CLI::Range(10.0, 2000.0));
   rate->add_option("--steps", rate_steps, "halvings of the interval after the first late rate")->check(CLI::Range(0, 10));
   rate->add_flag("--load", rate_load, "with a competing process keeping one core busy");
+  add_rt_priority(latency);
+  add_rt_priority(rate);
   std::string echo_transport = "shm";
   int echo_domain = 0;
   auto* echo = app.add_subcommand("bench-echo", "(internal) the echo side of the DDS ping-pong");
@@ -275,6 +286,14 @@ int main(int argc, char** argv) {
   echo->add_option("--transport", echo_transport)->check(CLI::IsMember({"shm", "udp"}));
   CLI11_PARSE(app, argc, argv);
   install_stop_handlers();
+  if (rt_priority > 0) {
+    try {
+      set_fifo_priority(rt_priority);  // inherited by every process started from here on
+    } catch (const std::exception& e) {
+      std::cerr << "orchestrator: --rt-priority: " << e.what() << "\n";
+      return 2;
+    }
+  }
   if (run->parsed()) return run_command(o);
   if (report->parsed()) return report_command(report_dirs, report_out);
   if (echo->parsed()) return bench_echo(echo_domain, echo_transport);

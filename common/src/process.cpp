@@ -1,6 +1,11 @@
 #include "common/process.hpp"
 
+#include <sched.h>
+
+#include <cerrno>
 #include <csignal>
+#include <cstring>
+#include <stdexcept>
 
 namespace neuroloco {
 
@@ -19,5 +24,39 @@ void install_stop_handlers() {
 }
 
 bool stop_requested() { return g_stop.load(); }
+
+void set_fifo_priority(int priority) {
+  const int lo = sched_get_priority_min(SCHED_FIFO), hi = sched_get_priority_max(SCHED_FIFO);
+  if (priority < lo || priority > hi)
+    throw std::runtime_error("real-time priority " + std::to_string(priority) + " is outside SCHED_FIFO's " +
+                             std::to_string(lo) + "-" + std::to_string(hi));
+  sched_param sp{};
+  sp.sched_priority = priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+    const int e = errno;
+    throw std::runtime_error("cannot set SCHED_FIFO priority " + std::to_string(priority) + ": " + std::strerror(e) +
+                             (e == EPERM ? " (needs root or CAP_SYS_NICE, or `ulimit -r` of at least the priority; a "
+                                           "container needs --cap-add SYS_NICE)"
+                                         : ""));
+  }
+}
+
+void reset_to_normal_scheduling() {
+  sched_param sp{};
+  sp.sched_priority = 0;
+  (void)sched_setscheduler(0, SCHED_OTHER, &sp);
+}
+
+std::string scheduling_policy() {
+  const int policy = sched_getscheduler(0);
+  sched_param sp{};
+  (void)sched_getparam(0, &sp);
+  switch (policy) {
+    case SCHED_FIFO: return "SCHED_FIFO " + std::to_string(sp.sched_priority);
+    case SCHED_RR: return "SCHED_RR " + std::to_string(sp.sched_priority);
+    case SCHED_OTHER: return "SCHED_OTHER";
+    default: return "policy " + std::to_string(policy);
+  }
+}
 
 }  // namespace neuroloco

@@ -15,6 +15,7 @@
 #include "analysis/fault_analysis.hpp"
 #include "analysis/summary_json.hpp"
 #include "analysis/telemetry.hpp"
+#include "common/process.hpp"
 
 namespace neuroloco {
 
@@ -94,6 +95,7 @@ void RunDirectory::finish(const RunOutcome& o) {
   Json timing = Json::object();
   timing.set("mode", mode_);
   timing.set("timing", scenario_.run.timing);
+  timing.set("scheduling", scheduling_policy());  // the orchestrator's, which the processes it started inherited
   timing.set("completed", o.completed);
   if (!o.completed) timing.set("failure", o.failure);
   timing.set("ticks", rows_);

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <string>
 
 namespace neuroloco {
 
@@ -24,5 +25,15 @@ inline std::int64_t wall_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
+
+// Real-time scheduling: SCHED_FIFO at `priority` (1-99) for this process, inherited by the processes it starts
+// afterwards (fork and exec keep the policy). Throws std::runtime_error naming the cause when the kernel refuses
+// (without CAP_SYS_NICE, or RLIMIT_RTPRIO below the priority). docs/performance.md has what it measured.
+void set_fifo_priority(int priority);
+// Back to the normal time-sharing policy (for a child that must not inherit real-time priority, such as a load
+// generator). Only a system call: safe between fork and exec.
+void reset_to_normal_scheduling();
+// This process's policy, e.g. "SCHED_FIFO 20" or "SCHED_OTHER".
+std::string scheduling_policy();
 
 }  // namespace neuroloco
