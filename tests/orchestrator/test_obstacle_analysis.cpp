@@ -29,9 +29,10 @@ const ObstacleBox kBox{1.0, 1.5, 0.092};  // near face, far face, height
 struct Path {
   double duration = 30, drop = 4;
   std::function<double(double)> x;
+  double y = 0;  // the trunk's constant y
   double fall_at = kNaN;
 };
-ObstacleResult run(const Path& p, AnalysisOptions opt = default_analysis_options()) {
+ObstacleResult run(const Path& p, AnalysisOptions opt = default_analysis_options(), ObstacleBox box = kBox) {
   SyntheticRun r;
   r.duration_s = p.duration;
   r.drop_s = p.drop;
@@ -40,10 +41,11 @@ ObstacleResult run(const Path& p, AnalysisOptions opt = default_analysis_options
   Telemetry tel = make_telemetry(r);
   for (std::size_t i = 0; i < tel.size(); ++i) {
     tel.x[i] = tel.running[i] ? p.x(tel.t[i] - p.drop) : 0.0;
+    tel.y[i] = p.y;
     // Nose up by 0.2 rad while climbing (the fore hips past the face, the hind hips not yet).
     if (!(std::isfinite(fall_at) && tel.t[i] >= fall_at) && tel.x[i] >= 0.75 && tel.x[i] < 1.25) tel.pitch[i] = -0.2;
   }
-  return analyze_obstacle(tel, analyze(tel, opt), kBox);
+  return analyze_obstacle(tel, analyze(tel, opt), box);
 }
 
 TEST(ObstacleAnalysis, ASteadyWalkCrossesWithStagesWhereTheHipsMeetTheBox) {
@@ -113,6 +115,22 @@ TEST(ObstacleAnalysis, ACrossingLaterThanTheLimitOrAfterAFallDoesNotCount) {
   EXPECT_LE(f.stages[0].end_s, 10.0);
 }
 
+TEST(ObstacleAnalysis, WalkingPastTheBoxBesideItIsNotACrossing) {
+  Path p;
+  p.x = [](double s) { return 0.1 * s; };
+  p.y = 1.2;  // beside a box 2 m wide
+  ObstacleBox narrow = kBox;
+  narrow.half_width = 1.0;
+  const ObstacleResult beside = run(p, default_analysis_options(), narrow);
+  EXPECT_TRUE(std::isfinite(beside.cross_t));
+  EXPECT_TRUE(beside.went_around);
+  EXPECT_FALSE(beside.crossed);
+  p.y = 0.8;  // over it
+  const ObstacleResult over = run(p, default_analysis_options(), narrow);
+  EXPECT_FALSE(over.went_around);
+  EXPECT_TRUE(over.crossed);
+}
+
 TEST(ObstacleAnalysis, TheBoxComesFromTheRunsScenarioAndTheSummaryHasItsSection) {
   const fs::path dir = fs::temp_directory_path() / ("obstacle_analysis_" + std::to_string(::getpid()));
   fs::create_directories(dir);
@@ -125,7 +143,9 @@ TEST(ObstacleAnalysis, TheBoxComesFromTheRunsScenarioAndTheSummaryHasItsSection)
   EXPECT_FALSE(read_obstacle_box(write("name: flat\n"), b));
   EXPECT_FALSE(read_obstacle_box(write("terrain:\n  obstacle:\n    enabled: false\n    distance: 1\n"), b));
   ASSERT_TRUE(read_obstacle_box(
-      write("terrain:\n  obstacle:\n    enabled: true\n    height: 0.092\n    distance: 1.5\n    depth: 0.6\n"), b));
+      write("terrain:\n  obstacle:\n    enabled: true\n    height: 0.092\n    distance: 1.5\n    depth: 0.6\n"
+            "    width: 2\n"), b));
+  EXPECT_DOUBLE_EQ(b.half_width, 1.0);
   EXPECT_DOUBLE_EQ(b.near_x, 1.5);
   EXPECT_DOUBLE_EQ(b.far_x, 2.1);
   EXPECT_DOUBLE_EQ(b.height, 0.092);

@@ -70,13 +70,17 @@ ObstacleResult analyze_obstacle(const Telemetry& tel, const GaitSummary& gait, c
   if (gait.stability.fell)
     while (last > first && tel.t[last] > gait.stability.fall_time_s) --last;
   r.x_max = *std::max_element(tel.x.begin() + static_cast<std::ptrdiff_t>(first), tel.x.end());
+  std::size_t until = last;  // the ticks that count for went_around: up to the crossing, else to the end
   for (std::size_t i = first; i < tel.size(); ++i)
     if (tel.x[i] >= r.target_x) {
       r.cross_t = tel.t[i];
       r.cross_after_drop_s = tel.t[i] - gait.drop_s;
+      until = i;
       break;
     }
-  r.crossed = std::isfinite(r.cross_t) && r.cross_after_drop_s <= o.obstacle_max_time_s &&
+  for (std::size_t i = first; i <= until; ++i)
+    if (tel.x[i] >= box.near_x && tel.x[i] <= box.far_x && std::abs(tel.y[i]) > box.half_width) r.went_around = true;
+  r.crossed = std::isfinite(r.cross_t) && r.cross_after_drop_s <= o.obstacle_max_time_s && !r.went_around &&
               !(gait.stability.fell && gait.stability.fall_time_s <= r.cross_t);
 
   // The stages' end conditions, in order; each stage starts where the one before it ended.
@@ -112,7 +116,8 @@ bool read_obstacle_box(const std::string& scenario_yaml, ObstacleBox& box) {
     if (!ob["enabled"].as<bool>()) return false;
     // scenario.yaml of a run directory is the resolved scenario: every key is there.
     const double near = ob["distance"].as<double>(), depth = ob["depth"].as<double>();
-    box = ObstacleBox{near, near + depth, ob["height"].as<double>()};
+    box = ObstacleBox{near, near + depth, ob["height"].as<double>(),
+                      ob["width"] ? ob["width"].as<double>() / 2 : kNaN};
   } catch (const YAML::Exception& e) {
     throw TelemetryError(scenario_yaml + ": terrain.obstacle: " + e.what());
   }

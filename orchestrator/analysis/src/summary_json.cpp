@@ -153,9 +153,11 @@ Json summary_to_json(const GaitSummary& s) {
     box.set("near_x", ob.box.near_x);
     box.set("far_x", ob.box.far_x);
     box.set("height_m", ob.box.height);
+    box.set("width_m", 2 * ob.box.half_width);
     j.set("box", box);
     j.set("target_x", ob.target_x);
     j.set("crossed", ob.crossed);
+    j.set("went_around", ob.went_around);
     j.set("cross_t", ob.cross_t);
     j.set("cross_after_drop_s", ob.cross_after_drop_s);
     j.set("x_max", ob.x_max);
@@ -280,8 +282,8 @@ std::string human_summary(const GaitSummary& s) {
     o += "obstacle: " + fmt(ob.box.height * 1000, "%.0f") + " mm box at x " + fmt(ob.box.near_x, "%.2f") + "-" +
          fmt(ob.box.far_x, "%.2f") + " m: " +
          (ob.crossed ? "CROSSED " + fmt(ob.cross_after_drop_s, "%.1f") + " s after the drop"
-                     : "not crossed (furthest x " + fmt(ob.x_max, "%.2f") + " m, target " + fmt(ob.target_x, "%.2f") +
-                           ")") +
+                     : std::string(ob.went_around ? "WENT AROUND it" : "not crossed") + " (furthest x " +
+                           fmt(ob.x_max, "%.2f") + " m, target " + fmt(ob.target_x, "%.2f") + ")") +
          "; stages:";
     for (const ObstacleStage& st : ob.stages)
       o += " " + st.name + (st.reached ? "" : " (unfinished)") + " " + fmt(st.end_s - st.start_s, "%.1f") +

@@ -198,6 +198,7 @@ struct FaultResult {
 // The obstacle experiment: what obstacle_analysis.hpp measures (definitions there).
 struct ObstacleBox {
   double near_x = kNaN, far_x = kNaN, height = kNaN;  // m
+  double half_width = kNaN;                           // the box spans |y| <= half_width (m; NaN: unbounded)
 };
 
 struct ObstacleStage {
@@ -218,7 +219,8 @@ struct ObstacleResult {
   double x_max = kNaN;              // the furthest the trunk got (m)
   double cross_t = kNaN;            // first tick with x >= target_x (absolute time; NaN: never)
   double cross_after_drop_s = kNaN;
-  bool crossed = false;             // within obstacle_max_time_s of the drop and without a fall
+  bool went_around = false;         // the trunk passed the box's x extent beside it (|y| > half_width there)
+  bool crossed = false;             // within obstacle_max_time_s of the drop, over the box, without a fall
   bool fell = false;                // the gait analysis's fall, anywhere in the run
   std::vector<ObstacleStage> stages;
 };

@@ -8,7 +8,9 @@
 //   climb:    until the hind hips pass the near face (x - hip_dx >= near): every leg has had to get up;
 //   cross:    until the trunk origin is obstacle_cross_margin_m past the far face (x >= far + margin).
 // A stage that is never finished ends at the run's end (or the fall) with reached = false; a stage that is never
-// begun is absent. crossed: the cross stage was finished, within obstacle_max_time_s of the drop, without a fall.
+// begun is absent. crossed: the cross stage was finished, within obstacle_max_time_s of the drop, without a fall,
+// and over the box: went_around is set when the trunk origin was beside the box (|y| > its half width) at some
+// tick while its x was within the box's extent (a robot that turned can walk round a box of finite width).
 // Per stage: duration, x displacement, mean/std/max |.| of roll and pitch (rad), max |yaw| (rad: how far the robot
 // turned away from the box), lowest and highest trunk z (m).
 #pragma once
