@@ -15,7 +15,8 @@
 //              running: {gamma_mean, gamma_min, gamma_max}  (whole running phase)}
 //   faults: [{process, kill_t, lost_t, detection_ms, restart_t, rejoin_t, recovery_s, recovered, fell}]
 //           (fault_analysis.hpp; [] for a run without faults)
-//   obstacle: {box: {near_x, far_x, height_m, width_m}, target_x, crossed, went_around, cross_t, cross_after_drop_s, x_max, fell,
+//   obstacle: {box: {near_x, far_x, height_m, width_m}, target_x, crossed, went_around, cross_t,
+//              cross_after_drop_s, x_max, fell,
 //              stages: [{name, start_s, end_s, reached, dx_m, roll_mean, roll_std, roll_max_abs, pitch_mean,
 //                        pitch_std, pitch_max_abs, yaw_max_abs, z_min, z_max}]}
 //             (obstacle_analysis.hpp; null for a run without a box)
