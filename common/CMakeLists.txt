@@ -4,6 +4,7 @@ add_library(neuroloco_common
   src/vrn.cpp
   src/process.cpp
   src/run_params.cpp
+  src/stats.cpp
 )
 target_include_directories(neuroloco_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(neuroloco_common PUBLIC yaml-cpp PRIVATE neuroloco_warnings)

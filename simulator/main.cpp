@@ -17,6 +17,7 @@
 #include "common/dds.hpp"
 #include "common/legs.hpp"
 #include "common/process.hpp"
+#include "common/stats.hpp"
 #include "run/scenario.hpp"
 #include "run/telemetry.hpp"
 #include "run/telemetry_msg.hpp"
@@ -249,12 +250,10 @@ class SimulatorProcess {
     std::ostringstream detail;
     detail << "wall_s: " << wall << "\nlate_commands: " << late << "\noverruns: " << missed
            << "\nsensor_resends: " << resends << "\nreflex_missed: " << reflex_missed_ << "\n";
-    if (!jitter_us.empty()) {
-      std::sort(jitter_us.begin(), jitter_us.end());
-      auto at = [&](double p) { return jitter_us[static_cast<std::size_t>(p * static_cast<double>(jitter_us.size() - 1))]; };
-      detail << "tick_jitter_us_p50: " << at(0.5) << "\ntick_jitter_us_p99: " << at(0.99)
-             << "\ntick_jitter_us_max: " << jitter_us.back() << "\n";
-    }
+    if (!jitter_us.empty())
+      detail << "tick_jitter_us_p50: " << percentile(jitter_us, 50)
+             << "\ntick_jitter_us_p99: " << percentile(jitter_us, 99)
+             << "\ntick_jitter_us_max: " << percentile(jitter_us, 100) << "\n";
     status_.publish(msg::STATUS_FINISHED, run_, detail.str());
     return 0;
   }

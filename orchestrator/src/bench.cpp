@@ -16,6 +16,7 @@
 
 #include "common/dds.hpp"
 #include "common/process.hpp"
+#include "common/stats.hpp"
 #include "orchestrator/children.hpp"
 
 namespace neuroloco {
@@ -29,16 +30,13 @@ struct Stats {
   std::size_t n = 0;
 };
 
-Stats stats_of(std::vector<double> v) {
+Stats stats_of(const std::vector<double>& v) {
   Stats s;
   s.n = v.size();
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  auto at = [&](double p) { return v[std::min(v.size() - 1, static_cast<std::size_t>(p / 100.0 * static_cast<double>(v.size())))]; };
-  s.p50 = at(50);
-  s.p90 = at(90);
-  s.p99 = at(99);
-  s.max = v.back();
+  s.p50 = percentile(v, 50);
+  s.p90 = percentile(v, 90);
+  s.p99 = percentile(v, 99);
+  s.max = percentile(v, 100);
   return s;
 }
 

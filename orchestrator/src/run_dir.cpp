@@ -16,6 +16,7 @@
 #include "analysis/summary_json.hpp"
 #include "analysis/telemetry.hpp"
 #include "common/process.hpp"
+#include "common/stats.hpp"
 
 namespace neuroloco {
 
@@ -25,15 +26,6 @@ namespace {
 
 double wall_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double idx = p / 100.0 * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(idx));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (v[hi] - v[lo]) * (idx - static_cast<double>(lo));
 }
 
 std::string prepare(const std::string& dir) {
