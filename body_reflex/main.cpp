@@ -53,6 +53,7 @@ class ReflexProcess {
         if (b.run() == run_ && reflex_net_) answer(b);
     }
     if (!failed_) status_.publish(msg::STATUS_STOPPED, run_);  // a FAILED status stays the last word
+    if (!failed_) dds::linger_until_unmatched(control_, dds::kLingerAfterStop);  // the orchestrator leaves first
     return failed_ ? 1 : 0;
   }
 

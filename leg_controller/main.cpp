@@ -65,6 +65,8 @@ class LegProcess {
       if (ready_ && pending_ && answer(*pending_)) pending_.reset();
     }
     if (!failed_) publish_status(msg::STATUS_STOPPED, "");  // a FAILED status stays the last word
+    // The orchestrator leaves first (common/dds.hpp).
+    if (finished_ && !failed_) dds::linger_until_unmatched(control_, dds::kLingerAfterStop);
     return failed_ ? 1 : 0;
   }
 

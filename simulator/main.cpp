@@ -80,6 +80,7 @@ class SimulatorProcess {
           }
         } else if (c.command() == msg::CONTROL_STOP && c.run() == run_ && run_ != 0) {
           status_.publish(msg::STATUS_STOPPED, run_);
+          dds::linger_until_unmatched(control_, dds::kLingerAfterStop);  // the orchestrator leaves first
           return 0;
         }
       }

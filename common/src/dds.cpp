@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
+#include <thread>
 #include <unistd.h>
 
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
@@ -13,6 +14,7 @@
 
 #include "common/impaired_transport.hpp"
 #include "common/legs.hpp"
+#include "common/process.hpp"
 
 namespace neuroloco::dds {
 
@@ -188,6 +190,12 @@ int matched_writers(fdds::DataReader* reader) {
   fdds::SubscriptionMatchedStatus s;
   reader->get_subscription_matched_status(s);
   return s.current_count;
+}
+
+void linger_until_unmatched(fdds::DataReader* control, std::chrono::milliseconds max) {
+  const auto until = std::chrono::steady_clock::now() + max;
+  while (matched_writers(control) > 0 && std::chrono::steady_clock::now() < until && !stop_requested())
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
 }
 
 int matched_readers(fdds::DataWriter* writer) {

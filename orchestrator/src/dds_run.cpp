@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <random>
 #include <sys/wait.h>
 #include <thread>
@@ -77,8 +78,8 @@ std::string failed_child(const Child& c) {
   return c.name + " " + describe_exit(c) + "; the end of its log (" + c.log + "):\n" + log_tail(c, 8);
 }
 
-// Attached: the processes are not ours to stop; wait a little for each to confirm it has left the run.
-RunOutcome& end_attached(Recorder& rec, std::uint64_t run, RunOutcome& out) {
+// After STOP: waits up to 3 s for each process to confirm it has left the run; returns those that did not.
+std::string wait_stopped(Recorder& rec, std::uint64_t run) {
   std::map<std::string, bool> stopped;
   const auto t_stop = Clock::now();
   while (seconds_since(t_stop) < 3.0 && stopped.size() < process_names().size()) {
@@ -90,11 +91,7 @@ RunOutcome& end_attached(Recorder& rec, std::uint64_t run, RunOutcome& out) {
   std::string missing;
   for (const auto& name : process_names())
     if (!stopped[name]) missing += (missing.empty() ? "" : ", ") + name;
-  if (!missing.empty())
-    std::fprintf(stderr, "orchestrator: no STOPPED status within 3 s from %s (their containers may still run)\n",
-                 missing.c_str());
-  out.completed = true;
-  return out;
+  return missing;
 }
 
 // Stops the children however run_dds leaves (a no-op for those already reaped).
@@ -159,8 +156,10 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   } catch (const std::exception& e) {
     return fail(e.what());
   }
-  // The recorder's participant comes after the children, so that they inherit none of its sockets.
-  Recorder rec(o.domain);
+  // The recorder's participant comes after the children, so that they inherit none of its sockets. It is deleted
+  // first at the end, before the processes leave (dds::linger_until_unmatched).
+  std::optional<Recorder> recorder(std::in_place, o.domain);
+  Recorder& rec = *recorder;
   // Statuses count only from this run's own children (not from another run's processes on the domain);
   // attached, from any process of the right name.
   std::map<std::string, int> pid_of;
@@ -210,10 +209,12 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   rec.send(run, msg::CONTROL_START, s.to_yaml());
   // However the run ends, its processes are told (attached, nobody else would stop them).
   struct StopOnExit {
-    Recorder& rec;
+    std::optional<Recorder>& rec;
     std::uint64_t run;
-    ~StopOnExit() { rec.send(run, msg::CONTROL_STOP, ""); }
-  } stop_on_exit{rec, run};
+    ~StopOnExit() {
+      if (rec) rec->send(run, msg::CONTROL_STOP, "");
+    }
+  } stop_on_exit{recorder, run};
   out.timing.startup_s = seconds_since(t0);
   const auto t_run = Clock::now();
   const long ticks = s.ticks();
@@ -276,9 +277,19 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   out.timing.ticks = rd.rows();
   if (out.timing.wall_s <= 0) out.timing.wall_s = seconds_since(t_run);
 
-  // The end: every process leaves on STOP; any that does not is terminated.
-  rec.send(run, msg::CONTROL_STOP, "");  // (sent again on the way out: harmless, a process is gone or ignores it)
-  if (o.attach) return end_attached(rec, run, out);
+  // The end: every process leaves on STOP (any child that does not is terminated). Once they have said STOPPED
+  // the recorder's participant goes first, and they leave after it (dds::linger_until_unmatched).
+  rec.send(run, msg::CONTROL_STOP, "");
+  const std::string not_stopped = wait_stopped(rec, run);
+  recorder.reset();
+  if (o.attach) {
+    // The processes are not ours to stop.
+    if (!not_stopped.empty())
+      std::fprintf(stderr, "orchestrator: no STOPPED status within 3 s from %s (their containers may still run)\n",
+                   not_stopped.c_str());
+    out.completed = true;
+    return out;
+  }
   const auto t_stop = Clock::now();
   while (seconds_since(t_stop) < 3.0) {
     reap(children);

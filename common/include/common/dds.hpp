@@ -110,6 +110,14 @@ int matched_readers(fdds::DataWriter* writer);
 // Number of matched writers whose liveliness is currently asserted (kTickLive topics).
 int alive_writers(fdds::DataReader* reader);
 
+// At the end of a run the orchestrator leaves first: a process that has said STOPPED keeps its participant until
+// no writer matches its run/control reader any more (the orchestrator deleted its participant), at most `max`, or
+// until it is asked to stop. So the orchestrator, which watches every process, never sees the others' participants
+// go: Fast DDS 2.9 aborted in it once (an assertion in PDP::check_remote_participant_liveliness, a lease timer
+// racing the removal of a participant that had just left; docs/distributed.md).
+void linger_until_unmatched(fdds::DataReader* control, std::chrono::milliseconds max);
+constexpr std::chrono::milliseconds kLingerAfterStop{2000};
+
 // Publishes this process's state on run/status (what the orchestrator waits on).
 class StatusPublisher {
  public:
