@@ -2,7 +2,7 @@
 # across the path, far enough ahead that the gait is established before the robot reaches it. Run it with
 # and without the reflexes (--set reflex.enabled=false) to compare.
 name: obstacle
-duration: 40.0
+duration: 44.0          # 40 s after the drop: the issue's time limit for the crossing
 control_rate: 60.0
 hold_until: 4.0
 robot: robots/laikago_like.urdf
@@ -15,7 +15,7 @@ terrain:
     height: 0.092
     distance: 1.5
     depth: 0.6
-    width: 2.0
+    width: 6.0          # across the path: the robot turns by up to 1-2 rad at the face, and walked round a 2 m box
 plant:
   noise:
     grf: 0.72       # as scenarios/flat.yaml (docs/tuning.md)

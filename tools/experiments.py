@@ -1,0 +1,203 @@
+#!/usr/bin/python3
+"""The tables and figures of docs/experiments.md, from runs made here (issue 5).
+
+Usage (Debian's /usr/bin/python3; the build's orchestrator, analyze_run and tools/report.py):
+  tools/experiments.py OUT_DIR [--seeds 1-10] [--orchestrator build/bin/orchestrator] [--only flat,obstacle]
+
+Experiment 1 (scenarios/flat.yaml), every run in-process lockstep (value for value the DDS lockstep run: tested in
+tests/system), one run per seed (a seed N sets seed=N and plant.noise.seed=N):
+  - the defaults from the in-phase start at the physics step as given and halved (plant.substeps 12 and 24);
+  - the learner against a fixed gain (controller.learning=0, fixed_gamma 0.15), from in phase and from random
+    CPG phases (cpg_start=random, 24 s: 20 s after the drop);
+  - MI from 0.04 to 0.12 in steps of 0.02.
+Experiment 2 (scenarios/obstacle.yaml): each seed with and without the reflexes (reflex.enabled=false), and the
+figures of seed 1 side by side (tools/report.py).
+Writes OUT_DIR/experiments.md (the tables) and OUT_DIR/*/ (the runs; tools/tune/sweep.py reuses finished ones,
+so a second call only redraws). Takes a few minutes (a 20 s run takes about 1 s).
+"""
+import argparse
+import csv
+import math
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+PY = "/usr/bin/python3"
+
+
+def sweep(out, name, seeds, sets=(), grid=None, scenario="scenarios/flat.yaml"):
+    """One tools/tune/sweep.py call; returns its per-run rows (table.csv)."""
+    d = os.path.join(out, name)
+    cmd = [PY, os.path.join(HERE, "tune", "sweep.py"), d, "--scenario", os.path.join(REPO, scenario),
+           "--seeds", seeds, "--jobs", "1", "--quiet"]
+    for s in sets:
+        cmd += ["--set", s]
+    if grid:
+        cmd += ["--grid", grid]
+    print(f"experiments: {name} ({' '.join(sets)}{' ' + grid if grid else ''}, seeds {seeds})", flush=True)
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    with open(os.path.join(d, "table.csv")) as f:
+        return list(csv.DictReader(f))
+
+
+def num(v):
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return None
+
+
+def f(v, fmt="{:.2f}"):
+    x = num(v)
+    return "-" if x is None else fmt.format(x)
+
+
+def yes(v):
+    return str(v) == "True"
+
+
+def per_seed_table(rows, label_col=None):
+    head = ["seed", "gait", "converged (s after drop)", "RH / LF / LH (cycle)", "phase std max", "duty RF/RH/LF/LH",
+            "clearance mm", "stride s (RF)", "speed m/s", "gamma RF/RH/LF/LH", "fell"]
+    if label_col:
+        head.insert(0, label_col)
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        conv = f(r["t_conv"], "{:.1f}") if yes(r["conv"]) else "no"
+        sd = max((num(r[k]) or 0) for k in ("sd_RH", "sd_LF", "sd_LH")) if r.get("sd_RH") else None
+        cells = [r["seed"], r["name"] or "-", conv,
+                 f"{f(r['ph_RH'])} / {f(r['ph_LF'])} / {f(r['ph_LH'])}", f(sd, "{:.3f}"),
+                 "/".join(f(r[f"duty_{L}"]) for L in ("RF", "RH", "LF", "LH")),
+                 "/".join(f(r[f"clr_{L}"], "{:.0f}") for L in ("RF", "RH", "LF", "LH")),
+                 f(r["stride_RF"]), f(r["speed"], "{:.3f}"),
+                 "/".join(f(r[f"gam_{L}"], "{:.3f}") for L in ("RF", "RH", "LF", "LH")),
+                 f"yes ({f(r['t_fall'], '{:.1f}')} s)" if yes(r["fell"]) else "no"]
+        if label_col:
+            cells.insert(0, r["label"])
+        out.append("| " + " | ".join(cells) + " |")
+    return out
+
+
+def group_row(label, rows, within):
+    n = len(rows)
+    conv = [r for r in rows if yes(r["conv"])]
+    t = sorted(num(r["t_conv"]) for r in conv if num(r["t_conv"]) is not None)
+    in_time = [x for x in t if x <= within]
+    fell = [r for r in rows if yes(r["fell"])]
+    names = sorted({r["name"] for r in conv})
+    ok = [r for r in rows if not yes(r["fell"])]
+    def mean(k, rs):
+        vals = [num(r[k]) for r in rs if num(r[k]) is not None]
+        return sum(vals) / len(vals) if vals else None
+
+    def cmean(k, rs):  # phases in cycles: a circular mean (0.98 and 0.02 average to 0, not 0.5)
+        vals = [num(r[k]) for r in rs if num(r[k]) is not None]
+        if not vals:
+            return None
+        c = sum(math.cos(2 * math.pi * v) for v in vals)
+        s_ = sum(math.sin(2 * math.pi * v) for v in vals)
+        return (math.atan2(s_, c) / (2 * math.pi)) % 1.0
+
+    med = f(t[len(t) // 2], "{:.1f}") if t else "-"
+    strides = [num(r["stride_RF"]) for r in ok if num(r["stride_RF"]) is not None]
+    stride_range = f"{f(min(strides))}-{f(max(strides))}" if strides else "-"
+    return (f"| {label} | {len(conv)}/{n} | {len(in_time)}/{n} | {len(fell)}/{n} | {med} | "
+            f"{', '.join(names) or '-'} | "
+            f"{f(cmean('ph_RH', conv))} / {f(cmean('ph_LF', conv))} / {f(cmean('ph_LH', conv))} | "
+            f"{stride_range} | "
+            f"{f(mean('speed', ok), '{:.3f}')} |")
+
+
+GROUP_HEAD = ["| arm | converged | within {w} s | fell | median t_conv (s) | gait of the converged | RH / LF / LH "
+              "(mean of the converged) | RF stride s (not fallen) | speed m/s (mean, not fallen) |",
+              "|---|---|---|---|---|---|---|---|---|"]
+
+
+def obstacle(out, seeds, orch):
+    rows = []
+    for s in seeds:
+        for reflex in ("true", "false"):
+            d = os.path.join(out, "obstacle", f"reflex_{reflex}_seed{s}")
+            if not os.path.exists(os.path.join(d, "summary.json")):
+                subprocess.run([orch, "run", os.path.join(REPO, "scenarios/obstacle.yaml"), "--mode", "inprocess",
+                                "--out", d, "--no-figures", "--set", f"seed={s}", "--set", f"plant.noise.seed={s}",
+                                "--set", f"reflex.enabled={reflex}"], check=True, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL)
+            import json
+            with open(os.path.join(d, "summary.json")) as fh:
+                sm = json.load(fh)
+            rows.append((s, reflex, d, sm))
+    print(f"experiments: obstacle, seeds {seeds}, with and without reflexes", flush=True)
+    return rows
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("out")
+    ap.add_argument("--seeds", default="1-10")
+    ap.add_argument("--orchestrator", default=os.path.join(REPO, "build", "bin", "orchestrator"))
+    ap.add_argument("--only", default="flat,obstacle")
+    a = ap.parse_args()
+    os.environ.setdefault("TUNE_ORCH", a.orchestrator)
+    if not os.access(a.orchestrator, os.X_OK):
+        sys.exit(f"experiments: no orchestrator at {a.orchestrator} (build first: bash scripts/build.sh)")
+    os.makedirs(a.out, exist_ok=True)
+    md = ["# Experiments (generated by tools/experiments.py)", ""]
+    only = set(a.only.split(","))
+    if "flat" in only:
+        steps = sweep(a.out, "steps", a.seeds, grid="plant.substeps=12,24")
+        rnd = sweep(a.out, "random", a.seeds, sets=["cpg_start=random", "duration=24"])
+        fixed = sweep(a.out, "fixed", a.seeds, sets=["controller.learning=0", "controller.fixed_gamma=0.15"])
+        fixed_rnd = sweep(a.out, "fixed_random", a.seeds, sets=["controller.learning=0", "controller.fixed_gamma=0.15",
+                                                                  "cpg_start=random", "duration=24"])
+        mi = sweep(a.out, "mi", a.seeds, grid="controller.MI=0.04,0.06,0.08,0.10,0.12")
+        s12 = [r for r in steps if r["label"] == "substeps=12"]
+        s24 = [r for r in steps if r["label"] == "substeps=24"]
+        md += ["## Experiment 1: arms", "", GROUP_HEAD[0].format(w=10), GROUP_HEAD[1],
+               group_row("defaults, in phase, step 1.39 ms (substeps 12)", s12, 10),
+               group_row("defaults, in phase, step halved (substeps 24)", s24, 10),
+               group_row("fixed gamma 0.15, in phase", fixed, 10),
+               group_row("defaults, random CPG phases (20 s after the drop)", rnd, 20),
+               group_row("fixed gamma 0.15, random CPG phases", fixed_rnd, 20), ""]
+        md += ["## MI", "", GROUP_HEAD[0].format(w=10), GROUP_HEAD[1]]
+        for v in ("0.04", "0.06", "0.08", "0.10", "0.12"):
+            md.append(group_row(f"MI {v}", [r for r in mi if r["label"] == f"MI={v}"], 10))
+        md.append("")
+        for title, rows, label in (("defaults, in phase, both steps", steps, "step"),
+                                   ("defaults, random CPG phases", rnd, None),
+                                   ("fixed gamma 0.15, in phase", fixed, None),
+                                   ("MI sweep", mi, "MI")):
+            md += [f"### Per seed: {title}", ""] + per_seed_table(rows, label) + [""]
+    if "obstacle" in only:
+        lo, _, hi = a.seeds.partition("-")
+        seeds = list(range(int(lo), int(hi or lo) + 1))
+        rows = obstacle(a.out, seeds, a.orchestrator)
+        md += ["## Experiment 2: obstacle", "",
+               "| seed | reflexes | crossed (s after drop) | furthest x (m) | fell | stage reached | approach s | "
+               "climb: max abs pitch | climb: pitch mean | climb: max abs yaw |", "|---|---|---|---|---|---|---|---|---|---|"]
+        for s, reflex, d, sm in rows:
+            ob = sm.get("obstacle") or {}
+            st = {x["name"]: x for x in ob.get("stages", [])}
+            last = ob.get("stages", [{}])[-1] if ob.get("stages") else {}
+            ap_ = st.get("approach", {})
+            cl = st.get("climb", {})
+            md.append(f"| {s} | {'on' if reflex == 'true' else 'off'} | "
+                      f"{f(ob.get('cross_after_drop_s'), '{:.1f}') if ob.get('crossed') else 'no'} | "
+                      f"{f(ob.get('x_max'))} | {'yes (' + f(sm['stability'].get('fall_time_s'), '{:.1f}') + ' s)' if ob.get('fell') else 'no'} | "
+                      f"{last.get('name', '-')}{'' if last.get('reached', True) else ' (unfinished)'} | "
+                      f"{f((ap_.get('end_s') or 0) - (ap_.get('start_s') or 0), '{:.1f}') if ap_ else '-'} | "
+                      f"{f(cl.get('pitch_max_abs'))} | {f(cl.get('pitch_mean'))} | {f(cl.get('yaw_max_abs'))} |")
+        pair = [d for s, r, d, _ in rows if s == seeds[0]]
+        subprocess.run([PY, os.path.join(HERE, "report.py"), *pair, "--out", os.path.join(a.out, "obstacle")],
+                       check=True, stdout=subprocess.DEVNULL)
+        md += ["", f"Seed {seeds[0]} side by side: `{os.path.join(a.out, 'obstacle', 'compare.md')}`.", ""]
+    path = os.path.join(a.out, "experiments.md")
+    with open(path, "w") as fh:
+        fh.write("\n".join(md) + "\n")
+    print(f"experiments: wrote {path}")
+
+
+if __name__ == "__main__":
+    main()
