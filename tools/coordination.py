@@ -9,7 +9,11 @@ Usage (Debian's /usr/bin/python3 with matplotlib):
   tools/coordination.py OUT [--delays 0,2,5,10,20,50] [--losses 0,1,5,10] [--set K=V]... [--orchestrator PATH]
 
 Runs are one at a time (realtime runs must own the machine's time); an existing cell whose summary.json is there
-is reused (delete its folder to run it again). It takes about (duration + 3 s) per cell.
+is reused (delete its folder to run it again). It takes about (duration + 3 s) per cell. For more seeds, run the
+grid once per seed (`--seed N --set seed=N --set plant.noise.seed=N`, its own OUT), then
+  tools/coordination.py OUT --combine A/coordination.csv,B/coordination.csv,...
+writes OUT/coordination_seeds.md and OUT/coordination_seeds.png: per cell, how many seeds reached a stable gait,
+how many fell, and the median time.
 """
 import argparse
 import csv
@@ -65,7 +69,10 @@ def main():
     ap.add_argument("--set", action="append", default=[], dest="sets")
     ap.add_argument("--seed", type=int, default=1, help="seed of the impairment schedule")
     ap.add_argument("--orchestrator", default=os.path.join(ROOT, "build", "bin", "orchestrator"))
+    ap.add_argument("--combine", help="comma-separated coordination.csv files of one grid run with several seeds")
     a = ap.parse_args()
+    if a.combine:
+        return combine(a.combine.split(","), a.out)
     delays = [float(x) for x in a.delays.split(",")]
     losses = [float(x) for x in a.losses.split(",")]
     os.makedirs(a.out, exist_ok=True)
@@ -125,6 +132,57 @@ def draw(rows, delays, losses, path):
     fig.colorbar(im, ax=ax, label="s after the drop")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
+
+
+def combine(paths, out):
+    """Per cell over the seeds' grids: stable count, fell count, median convergence time, gaits."""
+    import statistics
+    cells = {}
+    for p in paths:
+        with open(p) as f:
+            for r in csv.DictReader(f):
+                key = (float(r["delay_ms"]), float(r["loss_pct"]))
+                cells.setdefault(key, []).append(r)
+    n = len(paths)
+    delays = sorted({d for d, _ in cells})
+    losses = sorted({l for _, l in cells})
+    os.makedirs(out, exist_ok=True)
+    lines = [f"| delay (ms) | loss (%) | stable (of {n}) | fell (of {n}) | median after drop (s) | gaits of the stable "
+             "| speed m/s (mean, not fallen) |", "|---|---|---|---|---|---|---|"]
+    grid_stable = [[0] * len(delays) for _ in losses]
+    grid_label = [[""] * len(delays) for _ in losses]
+    for (d, l), rs in sorted(cells.items(), key=lambda kv: (kv[0][1], kv[0][0])):
+        stable = [r for r in rs if r["stable"] == "True"]
+        fell = [r for r in rs if r["fell"] == "True"]
+        t = [float(r["convergence_s"]) for r in stable if r["convergence_s"]]
+        sp = [float(r["speed_mps"]) for r in rs if r["fell"] != "True" and r["speed_mps"]]
+        gaits = sorted({r["gait"] for r in stable})
+        lines.append(f"| {d:g} | {l:g} | {len(stable)} | {len(fell)} | "
+                     f"{statistics.median(t):.1f} | " if t else f"| {d:g} | {l:g} | {len(stable)} | {len(fell)} | - | ")
+        lines[-1] += f"{', '.join(gaits) or '-'} | {fmt(sum(sp) / len(sp), '{:.3f}') if sp else '-'} |"
+        i, j = losses.index(l), delays.index(d)
+        grid_stable[i][j] = len(stable)
+        grid_label[i][j] = f"{len(stable)}/{len(rs)} stable" + (f"\n{len(fell)} fell" if fell else "")
+    with open(os.path.join(out, "coordination_seeds.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(1.4 * len(delays) + 2, 1.1 * len(losses) + 1.5))
+    im = ax.imshow(grid_stable, cmap="Greens", vmin=0, vmax=n, aspect="auto")
+    for i in range(len(losses)):
+        for j in range(len(delays)):
+            ax.text(j, i, grid_label[i][j], ha="center", va="center", fontsize=7,
+                    bbox=dict(boxstyle="round", facecolor="white", alpha=0.7, linewidth=0))
+    ax.set_xticks(range(len(delays)), [f"{d:g}" for d in delays])
+    ax.set_yticks(range(len(losses)), [f"{l:g}" for l in losses])
+    ax.set_xlabel("one-way delay, legs <-> simulator (ms)")
+    ax.set_ylabel("datagram loss (%)")
+    ax.set_title(f"Seeds (of {n}) reaching a stable gait, realtime 60 Hz")
+    fig.colorbar(im, ax=ax, label="stable seeds")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "coordination_seeds.png"), dpi=110)
+    print("\n".join(lines))
 
 
 if __name__ == "__main__":
