@@ -102,10 +102,28 @@ def main():
     print(open(os.path.join(a.out, "coordination.md")).read())
 
 
-def draw(rows, delays, losses, path):
+def heat_map(values, labels, delays, losses, title, colour_label, path, **imshow):
+    """A loss x delay grid of `values` (rows: losses, columns: delays) with a text label in every cell."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(1.4 * len(delays) + 2, 1.1 * len(losses) + 1.5))
+    im = ax.imshow(values, aspect="auto", **imshow)
+    for i in range(len(losses)):
+        for j in range(len(delays)):
+            ax.text(j, i, labels[i][j], ha="center", va="center", fontsize=7, color="black",
+                    bbox=dict(boxstyle="round", facecolor="white", alpha=0.7, linewidth=0))
+    ax.set_xticks(range(len(delays)), [f"{d:g}" for d in delays])
+    ax.set_yticks(range(len(losses)), [f"{l:g}" for l in losses])
+    ax.set_xlabel("one-way delay, legs <-> simulator (ms)")
+    ax.set_ylabel("datagram loss (%)")
+    ax.set_title(title)
+    fig.colorbar(im, ax=ax, label=colour_label)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def draw(rows, delays, losses, path):
     import numpy as np
     conv = np.full((len(losses), len(delays)), np.nan)
     label = [["" for _ in delays] for _ in losses]
@@ -118,20 +136,8 @@ def draw(rows, delays, losses, path):
         conv[i, j] = c if (r["stable"] and c is not None) else np.nan
         label[i][j] = ("FELL\n" if r["fell"] else "") + (f"{r['gait']}\n{c:.1f} s" if r["stable"] and c is not None
                                                           else "no stable\ngait")
-    fig, ax = plt.subplots(figsize=(1.4 * len(delays) + 2, 1.1 * len(losses) + 1.5))
-    im = ax.imshow(conv, cmap="viridis_r", aspect="auto")
-    for i in range(len(losses)):
-        for j in range(len(delays)):
-            ax.text(j, i, label[i][j], ha="center", va="center", fontsize=7, color="black",
-                    bbox=dict(boxstyle="round", facecolor="white", alpha=0.7, linewidth=0))
-    ax.set_xticks(range(len(delays)), [f"{d:g}" for d in delays])
-    ax.set_yticks(range(len(losses)), [f"{l:g}" for l in losses])
-    ax.set_xlabel("one-way delay, legs <-> simulator (ms)")
-    ax.set_ylabel("datagram loss (%)")
-    ax.set_title("Time to a stable gait after the drop (s), realtime 60 Hz; blank: none")
-    fig.colorbar(im, ax=ax, label="s after the drop")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    heat_map(conv, label, delays, losses, "Time to a stable gait after the drop (s), realtime 60 Hz; blank: none",
+             "s after the drop", path, cmap="viridis_r")
 
 
 def combine(paths, out):
@@ -157,31 +163,16 @@ def combine(paths, out):
         t = [float(r["convergence_s"]) for r in stable if r["convergence_s"]]
         sp = [float(r["speed_mps"]) for r in rs if r["fell"] != "True" and r["speed_mps"]]
         gaits = sorted({r["gait"] for r in stable})
-        lines.append(f"| {d:g} | {l:g} | {len(stable)} | {len(fell)} | "
-                     f"{statistics.median(t):.1f} | " if t else f"| {d:g} | {l:g} | {len(stable)} | {len(fell)} | - | ")
-        lines[-1] += f"{', '.join(gaits) or '-'} | {fmt(sum(sp) / len(sp), '{:.3f}') if sp else '-'} |"
+        median = f"{statistics.median(t):.1f}" if t else "-"
+        speed = fmt(sum(sp) / len(sp), "{:.3f}") if sp else "-"
+        lines.append(f"| {d:g} | {l:g} | {len(stable)} | {len(fell)} | {median} | {', '.join(gaits) or '-'} | {speed} |")
         i, j = losses.index(l), delays.index(d)
         grid_stable[i][j] = len(stable)
         grid_label[i][j] = f"{len(stable)}/{len(rs)} stable" + (f"\n{len(fell)} fell" if fell else "")
     with open(os.path.join(out, "coordination_seeds.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(1.4 * len(delays) + 2, 1.1 * len(losses) + 1.5))
-    im = ax.imshow(grid_stable, cmap="Greens", vmin=0, vmax=n, aspect="auto")
-    for i in range(len(losses)):
-        for j in range(len(delays)):
-            ax.text(j, i, grid_label[i][j], ha="center", va="center", fontsize=7,
-                    bbox=dict(boxstyle="round", facecolor="white", alpha=0.7, linewidth=0))
-    ax.set_xticks(range(len(delays)), [f"{d:g}" for d in delays])
-    ax.set_yticks(range(len(losses)), [f"{l:g}" for l in losses])
-    ax.set_xlabel("one-way delay, legs <-> simulator (ms)")
-    ax.set_ylabel("datagram loss (%)")
-    ax.set_title(f"Seeds (of {n}) reaching a stable gait, realtime 60 Hz")
-    fig.colorbar(im, ax=ax, label="stable seeds")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "coordination_seeds.png"), dpi=110)
+    heat_map(grid_stable, grid_label, delays, losses, f"Seeds (of {n}) reaching a stable gait, realtime 60 Hz",
+             "stable seeds", os.path.join(out, "coordination_seeds.png"), cmap="Greens", vmin=0, vmax=n)
     print("\n".join(lines))
 
 
