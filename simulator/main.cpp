@@ -163,6 +163,7 @@ class SimulatorProcess {
     for (std::size_t i = 0; i < kLegCount; ++i)
       for (std::size_t j = 0; j < 3; ++j) set[i].q[j] = sensors.legs[i].q[j];  // hold the initial pose
     long late = 0, missed = 0, resends = 0;
+    const auto some_leg_alive = [&] { return std::any_of(alive.begin(), alive.end(), [](bool a) { return a; }); };
     bool any_alive = true;  // some leg was alive at the previous tick
     std::vector<double> jitter_us;  // realtime: each tick's start after its due time
     bool dropped = false;
@@ -180,17 +181,17 @@ class SimulatorProcess {
       // Lockstep with every leg lost at once (the whole machine stalled past the lease): without a leg to wait
       // for, the ticks would race ahead of the legs, which could then never answer a current tick and rejoin.
       // Hold the tick until one is back (at most kAllLostWait, then go on and say so).
-      auto some_alive = [&] {
+      if (lockstep && any_alive) {
         update_liveliness(sensors.t, alive, *plant, limp);
-        return std::any_of(alive.begin(), alive.end(), [](bool a) { return a; });
-      };
-      if (lockstep && any_alive && !some_alive()) {
         const auto deadline = Clock::now() + kAllLostWait;
-        while (!some_alive() && Clock::now() < deadline && !stop_requested()) std::this_thread::sleep_for(1ms);
-        if (!some_alive())
+        while (!some_leg_alive() && Clock::now() < deadline && !stop_requested()) {
+          std::this_thread::sleep_for(1ms);
+          update_liveliness(sensors.t, alive, *plant, limp);
+        }
+        if (!some_leg_alive())
           event(sensors.t, "all_legs_lost", "no leg came back within 2 s; the ticks go on without the legs");
       }
-      any_alive = std::any_of(alive.begin(), alive.end(), [](bool a) { return a; });
+      any_alive = some_leg_alive();
       const auto t_pub = Clock::now();  // the round trip includes the fan-out
       publish_sensors(sensors, tick);
       latency_.fill(LegLatency{});
