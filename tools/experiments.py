@@ -17,6 +17,7 @@ so a second call only redraws). Takes a few minutes (a 20 s run takes about 1 s)
 """
 import argparse
 import csv
+import json
 import math
 import os
 import subprocess
@@ -125,7 +126,6 @@ def obstacle(out, seeds, orch):
                                 "--out", d, "--no-figures", "--set", f"seed={s}", "--set", f"plant.noise.seed={s}",
                                 "--set", f"reflex.enabled={reflex}"], check=True, stdout=subprocess.DEVNULL,
                                stderr=subprocess.DEVNULL)
-            import json
             with open(os.path.join(d, "summary.json")) as fh:
                 sm = json.load(fh)
             rows.append((s, reflex, d, sm))
