@@ -17,8 +17,9 @@ const ParamTable<RunParams>& run_param_table() {
                            "lockstep: the simulator waits for every live leg; realtime: paced by the wall clock"),
           Param<R>::choice("lost_leg_policy", &R::lost_leg_policy, {"hold", "limp"},
                            "a lost leg's servos hold the last set points, or go limp"),
-          Param<R>::choice("cpg_start", &R::cpg_start, {"in_phase", "random"},
-                           "every CPG starts in the same state, or each at a phase drawn from the seed"),
+          Param<R>::choice("cpg_start", &R::cpg_start, {"in_phase", "random", "trot", "pace", "bound", "ds_walk", "ls_walk"},
+                           "every CPG starts in the same state, each at a phase drawn from the seed, or where the "
+                           "named gait puts it (ds_walk: each hind leg a quarter cycle after its fore leg)"),
           Param<R>::text("impair", &R::impair, "",
                          "impaired links between the legs and the simulator (DDS runs): outgoing UDP datagrams of the "
                          "four legs and the simulator delayed and dropped, e.g. delay_ms=5,jitter_ms=1,loss=0.01,seed=1 "

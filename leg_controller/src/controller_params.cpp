@@ -50,6 +50,9 @@ const ParamTable<ControllerParams>& controller_param_table() {
           {"gamma_min", &P::gamma_min, 0.0, 0.0, 2.0, "1",
            "lower clamp on gamma1 (not in the paper: a negative gain would reverse the feedback)"},
           {"learning", &P::learning, 1, 0, 1, "bool", "adapt gamma with the dual-rate learner (false: fixed_gamma)"},
+          {"walk_in_steps", &P::walk_in_steps, 0, 0, 1e6, "ticks",
+           "after the drop the CPGs first run this many ticks open loop (no feedback, no learning): a start pattern "
+           "(cpg_start) is then walked, not scrambled by the landing, when the feedback comes on (0: the paper's)"},
           {"fixed_gamma", &P::fixed_gamma, 0.15, 0.0, 2.0, "1", "gamma1 when learning is off"},
       },
       [](const P& p) {

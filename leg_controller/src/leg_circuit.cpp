@@ -40,6 +40,7 @@ void LegCircuit::reset() {
   learner_ = DualRateLearner(p_);
   F_ = 0;
   rejected_ = 0;
+  running_steps_ = 0;
 }
 
 LegOutput LegCircuit::step(const LegInput& in) {
@@ -54,7 +55,9 @@ LegOutput LegCircuit::step(const LegInput& in) {
     ++rejected_;
   }
 
-  const bool running = in.phase == RunPhase::kRunning;
+  // After the drop, walk_in_steps ticks open loop first (0 in the paper's experiment).
+  const bool running = in.phase == RunPhase::kRunning && running_steps_ >= p_.walk_in_steps;
+  if (in.phase == RunPhase::kRunning && running_steps_ < p_.walk_in_steps) ++running_steps_;
   // Feedback gains in force at step n: none while held; after the drop the learner's (Eq. 5) or a fixed one.
   double g1 = 0, g2 = 0;
   if (running) {

@@ -1,5 +1,6 @@
 #include "leg_controller/leg_config.hpp"
 
+#include <cmath>
 #include <random>
 
 #include <yaml-cpp/yaml.h>
@@ -17,6 +18,39 @@ std::pair<double, double> random_cpg_start(const ControllerParams& p, std::uint6
   Cpg cpg(p);
   for (int n = 0; n < 300 + extra; ++n) cpg.step(0, 0, 0);
   return {cpg.o1(), cpg.o2()};
+}
+
+std::pair<double, double> patterned_cpg_start(const ControllerParams& p, double lag) {
+  // Settle on the limit cycle (300 steps from the default start), measure the free period in whole steps
+  // (o1's upward zero crossings), then run one period less `lag` of a period further.
+  Cpg cpg(p);
+  for (int n = 0; n < 300; ++n) cpg.step(0, 0, 0);
+  int first = -1, period = 0;
+  for (int n = 1; n < 2000 && period == 0; ++n) {
+    const double before = cpg.o1();
+    cpg.step(0, 0, 0);
+    if (before < 0 && cpg.o1() >= 0) {
+      if (first < 0)
+        first = n;
+      else
+        period = n - first;
+    }
+  }
+  if (period == 0) throw ParamError("cpg_start: the free CPG does not oscillate (MI " + format_number(p.MI) + ")");
+  Cpg out(p);
+  const int steps = 300 + period - static_cast<int>(std::lround(lag * period)) % period;
+  for (int n = 0; n < steps; ++n) out.step(0, 0, 0);
+  return {out.o1(), out.o2()};
+}
+
+std::array<double, kLegCount> start_pattern_lags(const std::string& pattern) {
+  // Lags behind RF of RH, LF, LH as the gait analysis reports them (stance onsets, cycles).
+  if (pattern == "trot") return {0, 0.5, 0.5, 0};
+  if (pattern == "pace") return {0, 0, 0.5, 0.5};
+  if (pattern == "bound") return {0, 0.5, 0, 0.5};
+  if (pattern == "ds_walk") return {0, 0.25, 0.5, 0.75};  // the walk: each hind leg follows its fore
+  if (pattern == "ls_walk") return {0, 0.75, 0.5, 0.25};
+  throw ParamError("cpg_start: no start pattern '" + pattern + "'");
 }
 
 LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::string& source) {
@@ -39,8 +73,12 @@ LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::stri
       // The paper's start: every CPG in the same state.
       c.initial_o1[i] = c.controller.cpg_init_o1;
       c.initial_o2[i] = c.controller.cpg_init_o2;
-    } else {
+    } else if (run.cpg_start == "random") {
       const auto [o1, o2] = random_cpg_start(c.controller, seed, leg);
+      c.initial_o1[i] = o1;
+      c.initial_o2[i] = o2;
+    } else {
+      const auto [o1, o2] = patterned_cpg_start(c.controller, start_pattern_lags(run.cpg_start)[i]);
       c.initial_o1[i] = o1;
       c.initial_o2[i] = o2;
     }

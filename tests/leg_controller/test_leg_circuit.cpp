@@ -46,6 +46,29 @@ TEST(LegCircuit, UnloadedSetPointsAreBoundedAndPeriodicAtTheCpgPeriod) {
   }
 }
 
+// With a walk-in the first walk_in_steps ticks after the drop run open loop (no feedback gain, nothing
+// learned: the CPG runs as if unloaded); from then on the learner's gain acts, as with no walk-in.
+TEST(LegCircuit, WalkInRunsOpenLoopForItsTicksThenTheLearnerActs) {
+  ControllerParams p = kP;
+  p.walk_in_steps = 30;
+  LegCircuit walk_in(p, kMap), free(kP, kMap), paper(kP, kMap);
+  LegInput loaded;
+  loaded.grf = 150;
+  loaded.phase = RunPhase::kRunning;
+  std::vector<double> paper_gamma;
+  for (int n = 0; n < 30; ++n) {
+    const LegOutput a = walk_in.step(loaded), b = free.step({});
+    paper_gamma.push_back(paper.step(loaded).gamma1);
+    EXPECT_EQ(a.o1, b.o1) << n;
+    EXPECT_EQ(a.gamma1, 0.0) << n;
+    EXPECT_EQ(a.k_fast, 0.0) << n;
+  }
+  EXPECT_EQ(paper_gamma[0], kP.M);  // without a walk-in the gain acts from the first tick after the drop
+  const LegOutput first = walk_in.step(loaded);
+  EXPECT_EQ(first.gamma1, kP.M);  // the learner starts where it would have at the drop
+  EXPECT_NE(walk_in.step(loaded).k_fast, 0.0);
+}
+
 // While held, no feedback reaches the CPG and nothing is learned, whatever the foot feels.
 TEST(LegCircuit, HeldPhaseHasNoFeedbackAndNoLearning) {
   LegCircuit loaded(kP, kMap), free(kP, kMap);

@@ -36,6 +36,7 @@ struct ControllerParams {
   double gamma2_offset;  // gamma2 = gamma1 + 0.005
   double gamma_min;      // lower clamp on gamma1 (our addition: a negative gain reverses the feedback)
   bool learning;         // false: use fixed_gamma instead of the learner (for comparison runs)
+  double walk_in_steps;  // control ticks after the drop with the feedback and the learner off (experiments)
   double fixed_gamma;
 };
 

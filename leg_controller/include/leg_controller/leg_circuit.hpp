@@ -71,6 +71,7 @@ class LegCircuit {
   DualRateLearner learner_;
   double F_ = 0;
   std::uint32_t rejected_ = 0;
+  double running_steps_ = 0;  // ticks since the drop, counted up to walk_in_steps
 };
 
 }  // namespace neuroloco

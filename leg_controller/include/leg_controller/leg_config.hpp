@@ -24,8 +24,15 @@ struct LegConfig {
 // A point on the free CPG's cycle, its phase drawn from `seed` and the leg (the same every time).
 std::pair<double, double> random_cpg_start(const ControllerParams& p, std::uint64_t seed, int leg);
 
+// A point on the free CPG's cycle `lag` cycles (0..1) behind the point a leg with lag 0 gets: patterned
+// starts put each leg's CPG where a named gait would have it (the leg needs only its own lag).
+std::pair<double, double> patterned_cpg_start(const ControllerParams& p, double lag);
+
+// Each leg's lag behind RF (cycles) in the named patterned starts of `cpg_start` (RF, RH, LF, LH).
+std::array<double, kLegCount> start_pattern_lags(const std::string& pattern);
+
 // Throws ParamError naming `source` on a bad section. Reads `controller`, `joint_map`, `timing`, `cpg_start`
-// (in_phase | random) and `seed`.
+// (in_phase | random | trot | pace | bound | ds_walk | ls_walk) and `seed`.
 LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::string& source);
 
 }  // namespace neuroloco
