@@ -2,14 +2,18 @@
 """The tables and figures of docs/experiments.md, from runs made here (issue 5).
 
 Usage (Debian's /usr/bin/python3; the build's orchestrator, analyze_run and tools/report.py):
-  tools/experiments.py OUT_DIR [--seeds 1-10] [--orchestrator build/bin/orchestrator] [--only flat,obstacle]
+  tools/experiments.py OUT_DIR [--seeds 1-10] [--orchestrator build/bin/orchestrator]
+                       [--only flat,attractor,obstacle]
 
 Experiment 1 (scenarios/flat.yaml), every run in-process lockstep (value for value the DDS lockstep run: tested in
 tests/system), one run per seed (a seed N sets seed=N and plant.noise.seed=N):
   - the defaults from the in-phase start at the physics step as given and halved (plant.substeps 12 and 24);
   - the learner against a fixed gain (controller.learning=0, fixed_gamma 0.15), from in phase and from random
     CPG phases (cpg_start=random, 24 s: 20 s after the drop);
-  - MI from 0.04 to 0.12 in steps of 0.02.
+  - MI from 0.04 to 0.12 in steps of 0.02;
+  - is the walk an attractor at all (--only attractor): open loop (fixed gain 0) from patterned CPG starts, and
+    the robot walked in the issue's walk (cpg_start=ds_walk, 4 s open loop after the drop, 26 s runs) before a
+    fixed gain from 0 to 0.2, or the learner, comes on.
 Experiment 2 (scenarios/obstacle.yaml): each seed with and without the reflexes (reflex.enabled=false), and the
 figures of seed 1 side by side (tools/report.py).
 Writes OUT_DIR/experiments.md (the tables) and OUT_DIR/*/ (the runs; tools/tune/sweep.py reuses finished ones,
@@ -138,7 +142,7 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--seeds", default="1-10")
     ap.add_argument("--orchestrator", default=os.path.join(REPO, "build", "bin", "orchestrator"))
-    ap.add_argument("--only", default="flat,obstacle")
+    ap.add_argument("--only", default="flat,attractor,obstacle")
     a = ap.parse_args()
     os.environ.setdefault("TUNE_ORCH", a.orchestrator)
     if not os.access(a.orchestrator, os.X_OK):
@@ -170,6 +174,22 @@ def main():
                                    ("fixed gamma 0.15, in phase", fixed, None),
                                    ("MI sweep", mi, "MI")):
             md += [f"### Per seed: {title}", ""] + per_seed_table(rows, label) + [""]
+    if "attractor" in only:
+        open_loop = sweep(a.out, "open_loop", a.seeds, sets=["controller.learning=0", "controller.fixed_gamma=0"],
+                          grid="cpg_start=in_phase,trot,pace,ds_walk")
+        walked = ["cpg_start=ds_walk", "controller.walk_in_steps=240", "duration=26"]
+        gains = ("0", "0.02", "0.05", "0.08", "0.12", "0.15", "0.2")
+        fixed_in = sweep(a.out, "walked_in_fixed", a.seeds, sets=walked + ["controller.learning=0"],
+                         grid="controller.fixed_gamma=" + ",".join(gains))
+        learner_in = sweep(a.out, "walked_in_learner", a.seeds, sets=walked)
+        md += ["## Is the walk an attractor? (started in it)", "", GROUP_HEAD[0].format(w=10), GROUP_HEAD[1]]
+        for start in ("in_phase", "trot", "pace", "ds_walk"):
+            md.append(group_row(f"open loop (gain 0), start {start}",
+                                [r for r in open_loop if r["label"] == f"cpg_start={start}"], 10))
+        for g in gains:
+            md.append(group_row(f"walked in the walk, then fixed gain {g}",
+                                [r for r in fixed_in if r["label"] == f"fixed_gamma={g}"], 10))
+        md += [group_row("walked in the walk, then the learner", learner_in, 10), ""]
     if "obstacle" in only:
         lo, _, hi = a.seeds.partition("-")
         seeds = list(range(int(lo), int(hi or lo) + 1))
