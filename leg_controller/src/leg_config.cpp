@@ -10,21 +10,32 @@
 
 namespace neuroloco {
 
+namespace {
+
+constexpr int kSettleSteps = 300;  // free steps from the default start to the limit cycle
+
+// The CPG after `steps` free (unloaded) steps from the default start.
+Cpg free_cpg(const ControllerParams& p, int steps) {
+  Cpg cpg(p);
+  for (int n = 0; n < steps; ++n) cpg.step(0, 0, 0);
+  return cpg;
+}
+
+}  // namespace
+
 std::pair<double, double> random_cpg_start(const ControllerParams& p, std::uint64_t seed, int leg) {
   // Free-running from the default start for 300 steps reaches the limit cycle; a further 0-199 steps (about
   // four periods at MI 0.075) drawn from the seed and the leg pick the phase.
   std::mt19937_64 rng(seed * 4 + static_cast<std::uint64_t>(leg));
   const int extra = std::uniform_int_distribution<int>(0, 199)(rng);
-  Cpg cpg(p);
-  for (int n = 0; n < 300 + extra; ++n) cpg.step(0, 0, 0);
+  const Cpg cpg = free_cpg(p, kSettleSteps + extra);
   return {cpg.o1(), cpg.o2()};
 }
 
 std::pair<double, double> patterned_cpg_start(const ControllerParams& p, double lag) {
   // Settle on the limit cycle (300 steps from the default start), measure the free period in whole steps
   // (o1's upward zero crossings), then run one period less `lag` of a period further.
-  Cpg cpg(p);
-  for (int n = 0; n < 300; ++n) cpg.step(0, 0, 0);
+  Cpg cpg = free_cpg(p, kSettleSteps);
   int first = -1, period = 0;
   for (int n = 1; n < 2000 && period == 0; ++n) {
     const double before = cpg.o1();
@@ -37,9 +48,7 @@ std::pair<double, double> patterned_cpg_start(const ControllerParams& p, double 
     }
   }
   if (period == 0) throw ParamError("cpg_start: the free CPG does not oscillate (MI " + format_number(p.MI) + ")");
-  Cpg out(p);
-  const int steps = 300 + period - static_cast<int>(std::lround(lag * period)) % period;
-  for (int n = 0; n < steps; ++n) out.step(0, 0, 0);
+  const Cpg out = free_cpg(p, kSettleSteps + period - static_cast<int>(std::lround(lag * period)) % period);
   return {out.o1(), out.o2()};
 }
 
@@ -69,19 +78,14 @@ LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::stri
   for (int leg = 0; leg < kLegCount; ++leg) {
     const auto i = static_cast<std::size_t>(leg);
     c.leg_joint_map[i] = joint_map_for_leg(c.joint_map, leg);
-    if (run.cpg_start == "in_phase") {
-      // The paper's start: every CPG in the same state.
-      c.initial_o1[i] = c.controller.cpg_init_o1;
-      c.initial_o2[i] = c.controller.cpg_init_o2;
-    } else if (run.cpg_start == "random") {
-      const auto [o1, o2] = random_cpg_start(c.controller, seed, leg);
-      c.initial_o1[i] = o1;
-      c.initial_o2[i] = o2;
-    } else {
-      const auto [o1, o2] = patterned_cpg_start(c.controller, start_pattern_lags(run.cpg_start)[i]);
-      c.initial_o1[i] = o1;
-      c.initial_o2[i] = o2;
-    }
+    // in_phase, the paper's start: every CPG in the same state.
+    std::pair<double, double> start{c.controller.cpg_init_o1, c.controller.cpg_init_o2};
+    if (run.cpg_start == "random")
+      start = random_cpg_start(c.controller, seed, leg);
+    else if (run.cpg_start != "in_phase")
+      start = patterned_cpg_start(c.controller, start_pattern_lags(run.cpg_start)[i]);
+    c.initial_o1[i] = start.first;
+    c.initial_o2[i] = start.second;
   }
   return c;
 }
