@@ -5,6 +5,7 @@ add_library(neuroloco_common
   src/process.cpp
   src/run_params.cpp
   src/stats.cpp
+  src/gait_patterns.cpp
 )
 target_include_directories(neuroloco_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(neuroloco_common PUBLIC yaml-cpp PRIVATE neuroloco_warnings)

@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "common/gait_patterns.hpp"
 #include "common/run_params.hpp"
 #include "leg_controller/cpg.hpp"
 
@@ -53,12 +54,17 @@ std::pair<double, double> patterned_cpg_start(const ControllerParams& p, double 
 }
 
 std::array<double, kLegCount> start_pattern_lags(const std::string& pattern) {
-  // Lags behind RF of RH, LF, LH as the gait analysis reports them (stance onsets, cycles).
-  if (pattern == "trot") return {0, 0.5, 0.5, 0};
-  if (pattern == "pace") return {0, 0, 0.5, 0.5};
-  if (pattern == "bound") return {0, 0.5, 0, 0.5};
-  if (pattern == "ds_walk") return {0, 0.25, 0.5, 0.75};  // the walk: each hind leg follows its fore
-  if (pattern == "ls_walk") return {0, 0.75, 0.5, 0.25};
+  // The gait analysis's patterns (lags behind RF of RH, LF, LH from stance onsets), by their cpg_start names.
+  static const std::array<std::pair<const char*, GaitName>, 5> kStarts{{{"trot", GaitName::Trot},
+                                                                        {"pace", GaitName::Pace},
+                                                                        {"bound", GaitName::Bound},
+                                                                        {"ds_walk", GaitName::DiagonalSequenceWalk},
+                                                                        {"ls_walk", GaitName::LateralSequenceWalk}}};
+  for (const auto& [name, gait] : kStarts)
+    if (pattern == name) {
+      const auto& ph = gait_pattern(gait).phase;
+      return {0, ph[0], ph[1], ph[2]};
+    }
   throw ParamError("cpg_start: no start pattern '" + pattern + "'");
 }
 

@@ -173,32 +173,6 @@ CircularStat circular_stats(const std::vector<double>& phases) {
   return s;
 }
 
-const char* to_string(GaitName name) {
-  switch (name) {
-    case GaitName::Trot: return "trot";
-    case GaitName::Pace: return "pace";
-    case GaitName::Bound: return "bound";
-    case GaitName::Pronk: return "pronk";
-    case GaitName::LateralSequenceWalk: return "lateral_sequence_walk";
-    case GaitName::DiagonalSequenceWalk: return "diagonal_sequence_walk";
-    case GaitName::Irregular: return "irregular";
-  }
-  return "irregular";
-}
-
-const std::array<GaitPattern, 6>& gait_patterns() {
-  // Relative phases of RH, LF, LH to RF (cycles).
-  static const std::array<GaitPattern, 6> p = {{
-      {GaitName::Trot, {0.5, 0.5, 0.0}},    // diagonal pairs in phase, lateral pairs in anti-phase
-      {GaitName::Pace, {0.0, 0.5, 0.5}},    // lateral pairs in phase
-      {GaitName::Bound, {0.5, 0.0, 0.5}},   // fore pair and hind pair each in phase, fore/hind anti-phase
-      {GaitName::Pronk, {0.0, 0.0, 0.0}},   // all in phase
-      {GaitName::LateralSequenceWalk, {0.75, 0.5, 0.25}},   // LH, LF, RH, RF a quarter cycle apart
-      {GaitName::DiagonalSequenceWalk, {0.25, 0.5, 0.75}},  // LH, RF, RH, LF a quarter cycle apart
-  }};
-  return p;
-}
-
 GaitMatch classify_gait(const std::array<double, 3>& phase, double tol) {
   GaitMatch m;
   for (double p : phase)

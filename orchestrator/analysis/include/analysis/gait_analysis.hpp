@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "analysis/telemetry.hpp"
+#include "common/gait_patterns.hpp"
 #include "common/params.hpp"
 
 namespace neuroloco::analysis {
@@ -80,17 +81,11 @@ struct CircularStat {
 };
 CircularStat circular_stats(const std::vector<double>& phases);
 
-// ---- gait patterns: relative phases of RH, LF, LH to RF (cycles) ----
-enum class GaitName { Trot, Pace, Bound, Pronk, LateralSequenceWalk, DiagonalSequenceWalk, Irregular };
-const char* to_string(GaitName name);  // "trot", "pace", "bound", "pronk", "lateral_sequence_walk", ...
-struct GaitPattern {
-  GaitName name;
-  std::array<double, 3> phase;  // RH, LF, LH relative to RF
-};
-// trot (0.5, 0.5, 0), pace (0, 0.5, 0.5), bound (0.5, 0, 0.5), pronk (0, 0, 0),
-// lateral sequence walk (0.75, 0.5, 0.25): each hind leg's onset leads its ipsilateral fore's by 0.25 cycle;
-// diagonal sequence walk (0.25, 0.5, 0.75): each hind leg's onset follows its ipsilateral fore's by 0.25 cycle.
-const std::array<GaitPattern, 6>& gait_patterns();
+// ---- gait patterns (common/gait_patterns.hpp): relative phases of RH, LF, LH to RF (cycles) ----
+using neuroloco::GaitName;
+using neuroloco::GaitPattern;
+using neuroloco::gait_patterns;
+using neuroloco::to_string;
 struct GaitMatch {
   GaitName name = GaitName::Irregular;     // the match within tol, or Irregular
   GaitName nearest = GaitName::Irregular;  // the nearest pattern whatever the distance
