@@ -7,6 +7,10 @@ const ParamTable<ControllerParams>& controller_param_table() {
   static const ParamTable<P> table{
       "controller",
       {
+          Param<P>::choice("mode", &P::mode, {"paper", "imposed"},
+                           "paper: ground-force feedback adapted by the dual-rate learner from the drop (Eq. 1-5); "
+                           "imposed: every circuit open loop from the start of the gait cpg_start names (the "
+                           "fixed-phase baseline)"),
           // CPG, Eq. 1
           {"MI", &P::MI, 0.075, 0.02, 0.2, "1", "modulatory input; sets the CPG frequency (paper: 0.04-0.12)"},
           {"w_self", &P::w_self, 1.4, 1.0, 2.0, "1", "CPG self-connection w11 = w22"},

@@ -22,6 +22,7 @@ LegCircuit::LegCircuit(const ControllerParams& p, const JointMap& map, double o1
       map_(checked(map)),
       init_o1_(o1),
       init_o2_(o2),
+      imposed_(p_.mode == "imposed"),
       cpg_(p_, o1, o2),
       pcpg_(p_),
       psn_(p_),
@@ -55,8 +56,9 @@ LegOutput LegCircuit::step(const LegInput& in) {
     ++rejected_;
   }
 
-  // After the drop, walk_in_steps ticks open loop first (0 in the paper's experiment).
-  const bool running = in.phase == RunPhase::kRunning && running_steps_ >= p_.walk_in_steps;
+  // The feedback is on after the drop, in the paper's mode only, and after walk_in_steps ticks of open loop
+  // (0 in the paper's experiment). The imposed mode stays open loop throughout.
+  const bool running = in.phase == RunPhase::kRunning && !imposed_ && running_steps_ >= p_.walk_in_steps;
   if (in.phase == RunPhase::kRunning && running_steps_ < p_.walk_in_steps) ++running_steps_;
   // Feedback gains in force at step n: none while held; after the drop the learner's (Eq. 5) or a fixed one.
   double g1 = 0, g2 = 0;

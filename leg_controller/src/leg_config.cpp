@@ -68,6 +68,17 @@ std::array<double, kLegCount> start_pattern_lags(const std::string& pattern) {
   throw ParamError("cpg_start: no start pattern '" + pattern + "'");
 }
 
+double imposed_start_phase(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  return std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+}
+
+void check_cpg_start(const ControllerParams& p, const std::string& cpg_start) {
+  if (p.mode == "imposed" && (cpg_start == "in_phase" || cpg_start == "random"))
+    throw ParamError("controller.mode = imposed needs cpg_start to name the gait it imposes (trot, pace, bound, "
+                     "ds_walk or ls_walk), not '" + cpg_start + "'");
+}
+
 LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::string& source) {
   YAML::Node root;
   try {
@@ -80,7 +91,9 @@ LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::stri
   c.joint_map = joint_map_param_table().load(root["joint_map"], source);
   const RunParams run = load_run_params(root, source);
   c.lockstep = run.timing == "lockstep";
+  check_cpg_start(c.controller, run.cpg_start);
   const auto seed = static_cast<std::uint64_t>(run.seed);
+  const double shift = c.controller.mode == "imposed" ? imposed_start_phase(seed) : 0.0;
   for (int leg = 0; leg < kLegCount; ++leg) {
     const auto i = static_cast<std::size_t>(leg);
     c.leg_joint_map[i] = joint_map_for_leg(c.joint_map, leg);
@@ -89,7 +102,7 @@ LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::stri
     if (run.cpg_start == "random")
       start = random_cpg_start(c.controller, seed, leg);
     else if (run.cpg_start != "in_phase")
-      start = patterned_cpg_start(c.controller, start_pattern_lags(run.cpg_start)[i]);
+      start = patterned_cpg_start(c.controller, start_pattern_lags(run.cpg_start)[i] + shift);
     c.initial_o1[i] = start.first;
     c.initial_o2[i] = start.second;
   }

@@ -124,5 +124,40 @@ TEST(LegConfig, PatternedStartsLagEachLegBehindRfByItsGaitsLag) {
   EXPECT_THROW(leg_config_from_yaml("cpg_start: gallop", "test"), ParamError);
 }
 
+// The imposed mode keeps the gait's lags and starts the whole pattern at a phase drawn from the seed: two seeds
+// give different starts, one seed always the same; each leg's start is RF's rotated by its lag. It needs a
+// named gait: in_phase and random are refused, naming what is allowed.
+TEST(LegConfig, ImposedModeShiftsTheWholePatternByASeededPhase) {
+  const std::string base = "controller: {mode: imposed}\ncpg_start: trot\n";
+  const LegConfig a = leg_config_from_yaml(base + "seed: 1", "test");
+  const LegConfig b = leg_config_from_yaml(base + "seed: 1", "test");
+  const LegConfig c = leg_config_from_yaml(base + "seed: 2", "test");
+  EXPECT_EQ(a.initial_o1, b.initial_o1);
+  EXPECT_NE(a.initial_o1[0], c.initial_o1[0]);
+  const double s1 = imposed_start_phase(1), s2 = imposed_start_phase(2);
+  EXPECT_NE(s1, s2);
+  for (double s : {s1, s2}) EXPECT_TRUE(s >= 0.0 && s < 1.0);
+  for (const LegConfig* cfg : {&a, &c}) {
+    const std::array<double, kLegCount> lags = start_pattern_lags("trot");
+    for (int i = 0; i < kLegCount; ++i) {
+      const auto [o1, o2] = patterned_cpg_start(cfg->controller, lags[i] + (cfg == &a ? s1 : s2));
+      EXPECT_EQ(cfg->initial_o1[i], o1) << i;
+      EXPECT_EQ(cfg->initial_o2[i], o2) << i;
+    }
+  }
+  // The paper's mode keeps the pattern unshifted, whatever the seed.
+  const LegConfig paper1 = leg_config_from_yaml("cpg_start: trot\nseed: 1", "test");
+  const LegConfig paper2 = leg_config_from_yaml("cpg_start: trot\nseed: 2", "test");
+  EXPECT_EQ(paper1.initial_o1, paper2.initial_o1);
+  for (const char* start : {"in_phase", "random"}) {
+    try {
+      leg_config_from_yaml(std::string("controller: {mode: imposed}\ncpg_start: ") + start, "test");
+      ADD_FAILURE() << start << " was accepted";
+    } catch (const ParamError& e) {
+      EXPECT_NE(std::string(e.what()).find("ds_walk"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace neuroloco

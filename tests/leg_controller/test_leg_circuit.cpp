@@ -69,6 +69,28 @@ TEST(LegCircuit, WalkInRunsOpenLoopForItsTicksThenTheLearnerActs) {
   EXPECT_NE(walk_in.step(loaded).k_fast, 0.0);
 }
 
+// The imposed mode runs open loop after the drop too: whatever the foot feels, the circuit's outputs are those
+// of an unloaded circuit, with no gain and nothing learned; the paper's mode, given the same load, departs.
+TEST(LegCircuit, ImposedModeIgnoresTheGroundForceAfterTheDrop) {
+  ControllerParams p = kP;
+  p.mode = "imposed";
+  LegCircuit imposed(p, kMap), free(p, kMap), paper(kP, kMap);
+  LegInput loaded;
+  loaded.grf = 150;
+  loaded.phase = RunPhase::kRunning;
+  bool paper_departs = false;
+  for (int n = 0; n < 300; ++n) {
+    const LegOutput a = imposed.step(loaded), b = free.step({}), c = paper.step(loaded);
+    ASSERT_EQ(a.o1, b.o1) << n;
+    ASSERT_EQ(a.q_cmd, b.q_cmd) << n;
+    EXPECT_EQ(a.gamma1, 0.0) << n;
+    EXPECT_EQ(a.k_fast, 0.0) << n;
+    EXPECT_EQ(a.k_slow, 0.0) << n;
+    paper_departs = paper_departs || c.o1 != a.o1;
+  }
+  EXPECT_TRUE(paper_departs);
+}
+
 // While held, no feedback reaches the CPG and nothing is learned, whatever the foot feels.
 TEST(LegCircuit, HeldPhaseHasNoFeedbackAndNoLearning) {
   LegCircuit loaded(kP, kMap), free(kP, kMap);

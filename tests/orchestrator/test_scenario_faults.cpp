@@ -87,3 +87,19 @@ TEST(ScenarioFaults, BaseScenarioIsInheritedAndOverridden) {
   EXPECT_THROW(Scenario::load((dir / "b.yaml").string()), ParamError);  // a cycle
   fs::remove_all(dir);
 }
+
+// The imposed-rhythm scenarios run the circuits open loop from their gait; a start that names no gait is refused.
+TEST(ScenarioModes, ImposedScenariosNameTheirGaitAndRefuseAStartWithout) {
+  for (const auto& [file, gait] : {std::pair<const char*, const char*>{"trot_imposed.yaml", "trot"},
+                                   std::pair<const char*, const char*>{"walk_imposed.yaml", "ds_walk"}}) {
+    const std::string path = std::string(NEUROLOCO_SOURCE_DIR) + "/scenarios/" + file;
+    const Scenario s = Scenario::load(path);
+    EXPECT_EQ(s.controller.mode, "imposed") << file;
+    EXPECT_EQ(s.run.cpg_start, gait) << file;
+    EXPECT_THROW(Scenario::load(path, {"cpg_start=in_phase"}), ParamError) << file;
+    EXPECT_THROW(Scenario::load(path, {"cpg_start=random"}), ParamError) << file;
+  }
+  EXPECT_EQ(Scenario::load(kFlat).controller.mode, "paper");
+  EXPECT_THROW(Scenario::load(kFlat, {"controller.mode=fixed"}), ParamError);
+}
+

@@ -4,11 +4,19 @@
 // (see docs/neural-control.md). Declared once, in controller_params.cpp.
 #pragma once
 
+#include <string>
+
 #include "common/params.hpp"
 
 namespace neuroloco {
 
 struct ControllerParams {
+  // The controller's mode (docs/neural-control.md, Modes):
+  //  paper:   the paper's controller. The CPGs run free while the robot is held; from the drop each CPG's phase
+  //           is modulated by its own leg's ground force (Eq. 1) with the gain adapted by the learner (Eq. 5).
+  //  imposed: the fixed-phase baseline. Every circuit runs open loop throughout (no feedback, no learning) from
+  //           the start of the gait that `cpg_start` names; each leg is given only its own lag in that gait.
+  std::string mode;
   // CPG (Eq. 1)
   double MI;           // modulatory input: w12 = MI + 0.18, w21 = -(MI + 0.18)
   double w_self;       // w11 = w22

@@ -19,7 +19,7 @@ namespace neuroloco {
 
 enum class RunPhase : std::uint8_t {
   kHeld,     // the trunk is held in the air: the CPG runs freely, no feedback, no learning
-  kRunning,  // after the drop: ground-force feedback and adaptation are on
+  kRunning,  // after the drop: ground-force feedback and adaptation are on (controller.mode paper)
 };
 
 struct LegInput {
@@ -62,6 +62,7 @@ class LegCircuit {
   ControllerParams p_;
   JointMap map_;
   double init_o1_, init_o2_;
+  bool imposed_;  // controller.mode imposed: open loop throughout
   Cpg cpg_;
   Pcpg pcpg_;
   PhaseSwitchingNetwork psn_;

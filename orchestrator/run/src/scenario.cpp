@@ -7,6 +7,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "leg_controller/leg_config.hpp"
+
 namespace neuroloco {
 
 namespace fs = std::filesystem;
@@ -189,6 +191,7 @@ void check_all(const Scenario& s) {
   controller_param_table().check(s.controller);
   joint_map_param_table().check(s.joint_map);
   reflex_param_table().check(s.reflex);
+  check_cpg_start(s.controller, s.run.cpg_start);
   check_faults(s);
 }
 

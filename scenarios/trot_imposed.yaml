@@ -1,0 +1,10 @@
+# The imposed-rhythm baseline, trot: what a fixed-phase controller does with the same body and the same neural
+# circuits. Every leg's circuit runs open loop (controller.mode: imposed: no ground-force feedback, no learning)
+# from the start of the trot (the diagonal pairs half a cycle apart); each leg is given only its own lag, and the
+# seed draws the phase of the cycle at which the robot lands. docs/locomotion.md measures it.
+base: flat.yaml
+name: trot_imposed
+duration: 44.0          # 40 s after the drop
+cpg_start: trot
+controller:
+  mode: imposed
