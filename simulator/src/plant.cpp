@@ -139,7 +139,11 @@ class PlantForce : public Force::Custom::Implementation {
                  Vector& mobilityForces) const override {
     const Vector& q = state.getQ();
     const Vector& u = state.getU();
-    for (const auto& s : servos) mobilityForces[s.u] += servo_torque(s, q[s.q], u[s.u]);
+    for (std::size_t k = 0; k < servos.size(); ++k) {
+      const Servo& s = servos[k];
+      servo_tau[k] = servo_torque(s, q[s.q], u[s.u]);
+      mobilityForces[s.u] += servo_tau[k];
+    }
     for (const auto& s : stops) mobilityForces[s.u] += stop_force(s, q[s.q], u[s.u]);
     for (const auto& s : springs) mobilityForces[s.u] += -s.k * q[s.q] - s.c * u[s.u];
     contacts(state, &bodyForces, next);
@@ -180,6 +184,7 @@ class PlantForce : public Force::Custom::Implementation {
   }
 
   std::vector<Servo> servos;  // leg-major: leg * 3 + joint
+  mutable std::vector<double> servo_tau;  // the servo torques of the last evaluation, as servos (N m)
   std::vector<Stop> stops;
   std::vector<Spring> springs;
   std::vector<Sphere> spheres;
@@ -216,6 +221,7 @@ struct Plant::Impl {
   std::mt19937_64 rng;
   std::array<double, kLegs> grf_noise{};
   double roll_noise = 0, pitch_noise = 0;
+  std::array<double, kLegs> servo_energy{};  // J since t = 0, per leg: the sum of |tau omega| dt of its servos
 
   void draw_noise() {
     std::normal_distribution<double> n(0.0, 1.0);
@@ -240,6 +246,10 @@ struct Plant::Impl {
       Vector& u = state.updU();  // element copies: no temporaries, no allocation
       for (int i = 0; i < u.size(); ++i) u[i] = u_new[i];
     }
+    // The servos' work over the step, |tau omega| h with the torques of the step and the new velocities (the
+    // cost of transport's numerator: a motor pays for braking as for driving).
+    for (std::size_t k = 0; k < force->servos.size(); ++k)
+      servo_energy[k / 3] += std::abs(force->servo_tau[k] * u_new[force->servos[k].u]) * h;
     model->matter.multiplyByN(state, false, u_new, qdot);  // N(q) depends on q only: Position stage is valid
     Vector& q = state.updQ();
     for (int i = 0; i < q.size(); ++i) q[i] += h * qdot[i];
@@ -313,6 +323,7 @@ Plant::Plant(const std::string& urdf_path, const PlantParams& params, const Terr
       Servo s{qi(bj.body), ui(bj.body), kp[j], kd[j], bj.effort, bj.velocity, bj.lower, bj.upper, 0, true};
       s.set = std::clamp(q_init[j], bj.lower, bj.upper);
       f.servos.push_back(s);
+      f.servo_tau.push_back(0.0);
       sm.matter.getMobilizedBody(bj.body).setOneQ(m.state, 0, s.set);
     }
   for (const auto& bj : sm.joints) {
@@ -432,6 +443,7 @@ PlantSensors Plant::sensors() const {
       s.tau[j] = servo_torque(sv, q[sv.q], u[sv.u]);
     }
     s.enabled = f.servos[l * 3].enabled;
+    s.energy = m.servo_energy[l];
     s.grf = f.grf[l] + m.grf_noise[l];
     s.contact = f.grf[l] > m.p.contact_threshold;
     s.spring = m.has_spring[l] ? q[m.spring_q[l]] : 0;

@@ -1,6 +1,7 @@
 # The run analysis on synthetic telemetry (no simulator, no DDS).
 neuroloco_test(test_analysis
   SOURCES test_telemetry.cpp test_gait_analysis.cpp test_summary_json.cpp test_obstacle_analysis.cpp
+          test_locomotion_analysis.cpp
   LIBS neuroloco_analysis)
 
 # A synthetic run directory for trying analyze_run and tools/report.py by hand, and an end-to-end check of both.

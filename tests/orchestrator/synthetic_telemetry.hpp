@@ -119,7 +119,7 @@ inline std::string to_csv(const Telemetry& tel, const std::vector<std::string>& 
                           const std::vector<std::string>& extra_columns = {}) {
   std::vector<std::string> cols = {"tick", "t", "phase", "x", "y", "z", "roll", "pitch", "yaw", "vx"};
   const char* per_leg[] = {"alive", "contact", "grf", "fz", "gamma", "cpg1", "cpg2", "fe", "q1", "q2", "q3",
-                           "cmd1",  "cmd2",    "cmd3", "rfx2", "rfx3"};
+                           "cmd1",  "cmd2",    "cmd3", "rfx2", "rfx3", "energy"};
   for (int leg = 0; leg < 4; ++leg)
     for (const char* c : per_leg) cols.push_back(leg_column(leg, c));
   cols.push_back("loop_us");

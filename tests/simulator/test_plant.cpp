@@ -330,6 +330,41 @@ TEST(Plant, LimpLegsHaveNoTorqueAndNonFiniteSetPointsAreRejected) {
   EXPECT_THROW(plant.set_leg_enabled(4, true), std::out_of_range);
 }
 
+// Each leg's energy is the servos' work as the integrator does it: with one physics step per tick, a tick adds
+// exactly sum_j |tau_j omega_j| h (the torques of the step's start, the velocities of its end; checked on the ticks
+// whose set point is the one the sensors' torques were computed with). It never decreases, and a limp leg adds
+// nothing.
+TEST(Plant, ServoEnergyIsTheSumOfTheServosAbsoluteWork) {
+  PlantParams p = defaults();
+  p.substeps = 1;
+  const double rate = 60.0 * defaults().substeps;  // the default physics step, one per tick
+  Plant plant(kRobot, p, flat(), rate, 0);
+  plant.set_leg_enabled(3, false);
+  const double h = plant.physics_step();
+  PlantSensors s = plant.sensors();
+  double moved = 0;
+  for (int n = 0; n < 1500; ++n) {
+    std::array<LegSetPoint, kLegs> sp = pose(p);
+    const double swing = (n / 180) % 2 ? 0.25 : -0.25;  // the legs step to and fro every 0.25 s
+    for (auto& l : sp) l.q[1] += swing, l.q[2] += std::abs(swing);
+    const bool same_set_point = n > 0 && n % 180 != 0;
+    const PlantSensors next = plant.step(sp);
+    for (int leg = 0; leg < kLegs; ++leg) {
+      const LegSensors &a = s.legs[static_cast<std::size_t>(leg)], &b = next.legs[static_cast<std::size_t>(leg)];
+      double expected = 0;
+      for (int j = 0; j < 3; ++j) expected += std::abs(a.tau[j] * b.qd[j]) * h;
+      if (same_set_point) {
+        ASSERT_NEAR(b.energy - a.energy, expected, 1e-9 * (1 + std::abs(b.energy))) << "leg " << leg << " tick " << n;
+      }
+      ASSERT_GE(b.energy, a.energy);
+    }
+    s = next;
+  }
+  for (int leg = 0; leg < 3; ++leg) moved = std::max(moved, s.legs[static_cast<std::size_t>(leg)].energy);
+  EXPECT_GT(moved, 1.0) << "J: the stepping legs did work";
+  EXPECT_EQ(s.legs[3].energy, 0.0) << "the limp leg";
+}
+
 TEST(Plant, HalvingTheStepKeepsTheStandingFigures) {
   // The default step is adequate: at half the step, standing height and the fore/hind GRF split agree within
   // 5% (the scripted-trot distance is reported by plant_bench --mode accuracy).

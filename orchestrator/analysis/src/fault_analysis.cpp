@@ -1,4 +1,5 @@
 #include "analysis/fault_analysis.hpp"
+#include "analysis/locomotion_analysis.hpp"
 #include "analysis/obstacle_analysis.hpp"
 
 #include <cmath>
@@ -151,8 +152,10 @@ GaitSummary analyze_run_dir(const std::string& dir, const AnalysisOptions& opt) 
   GaitSummary g = analyze(tel, opt);
   g.faults = analyze_faults(g, read_events_csv((fs::path(dir) / "events.csv").string()),
                             read_injections_csv((fs::path(dir) / "injections.csv").string()));
+  const std::string scenario = (fs::path(dir) / "scenario.yaml").string();
   ObstacleBox box;
-  if (read_obstacle_box((fs::path(dir) / "scenario.yaml").string(), box)) g.obstacle = analyze_obstacle(tel, g, box);
+  if (read_obstacle_box(scenario, box)) g.obstacle = analyze_obstacle(tel, g, box);
+  g.locomotion = analyze_locomotion(tel, g, opt.locomotion_window_s, robot_mass_kg(scenario));
   return g;
 }
 

@@ -127,6 +127,9 @@ const ParamTable<AnalysisOptions>& analysis_param_table() {
            "every foot's median swing clearance over the final window at least this"},
           {"min_speed_mps", &O::min_speed_mps, 0.10, -10.0, 10.0, "m/s",
            "forward speed over the final window at least this"},
+          // Locomotion
+          {"locomotion_window_s", &O::locomotion_window_s, 10.0, 0.1, 3600.0, "s",
+           "speed, heading change, cost of transport and each foot's step over the last this many seconds"},
           // Stability
           {"fall_angle_rad", &O::fall_angle_rad, 0.5, 0.0, 3.2, "rad", "fallen when |roll| or |pitch| exceeds this"},
           {"fall_z_m", &O::fall_z_m, 0.10, -10.0, 10.0, "m",

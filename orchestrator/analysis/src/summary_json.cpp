@@ -117,6 +117,27 @@ Json summary_to_json(const GaitSummary& s) {
   motion.set("speed_window_s", s.motion.speed_window_s);
   root.set("motion", motion);
 
+  const Locomotion& lo = s.locomotion;
+  Json loco = Json::object();
+  Json lw = Json::object();
+  lw.set("start_s", lo.start_s);
+  lw.set("end_s", lo.end_s);
+  loco.set("window", lw);
+  loco.set("speed_mps", lo.speed_mps);
+  loco.set("heading_change_rad", lo.heading_change_rad);
+  loco.set("lateral_drift_m", lo.lateral_drift_m);
+  loco.set("displacement_m", lo.displacement_m);
+  loco.set("energy_j", lo.energy_j);
+  loco.set("mass_kg", lo.mass_kg);
+  loco.set("cost_of_transport", lo.cost_of_transport);
+  loco.set("strides", per_leg([&](std::size_t l) { return Json(lo.legs[l].strides); }));
+  loco.set("stride_s", per_leg([&](std::size_t l) { return Json(lo.legs[l].stride_s); }));
+  loco.set("duty_factor", per_leg([&](std::size_t l) { return Json(lo.legs[l].duty_factor); }));
+  loco.set("swing_clearance_m", per_leg([&](std::size_t l) { return Json(lo.legs[l].swing_clearance_m); }));
+  loco.set("stance_pieces_per_stride", per_leg([&](std::size_t l) { return Json(lo.legs[l].stance_pieces_per_stride); }));
+  loco.set("energy_leg_j", per_leg([&](std::size_t l) { return Json(lo.legs[l].energy_j); }));
+  root.set("locomotion", loco);
+
   Json stab = Json::object();
   stab.set("max_abs_roll", s.stability.max_abs_roll);
   stab.set("max_abs_pitch", s.stability.max_abs_pitch);
@@ -260,6 +281,16 @@ std::string human_summary(const GaitSummary& s) {
   }
   o += "motion: " + fmt(s.motion.distance_m) + " m since the drop, " + fmt(s.motion.speed_mps) + " m/s over the last " +
        fmt(s.motion.speed_window_s, "%.1f") + " s\n";
+  const Locomotion& lo = s.locomotion;
+  o += "locomotion over " + fmt(lo.start_s, "%.1f") + "-" + fmt(lo.end_s, "%.1f") + " s: " + fmt(lo.speed_mps) +
+       " m/s, heading change " + fmt(lo.heading_change_rad, "%.2f") + " rad, cost of transport " +
+       fmt(lo.cost_of_transport, "%.2f") + "; per leg (RF RH LF LH) duty";
+  for (const LegLocomotion& l : lo.legs) o += " " + fmt(l.duty_factor, "%.2f");
+  o += ", clearance mm";
+  for (const LegLocomotion& l : lo.legs) o += " " + fmt(l.swing_clearance_m * 1000, "%.0f");
+  o += ", pieces/stride";
+  for (const LegLocomotion& l : lo.legs) o += " " + fmt(l.stance_pieces_per_stride, "%.1f");
+  o += "\n";
   o += "stability: max |roll| " + fmt(s.stability.max_abs_roll) + " rad, max |pitch| " +
        fmt(s.stability.max_abs_pitch) + " rad, " +
        (s.stability.fell ? "FELL at " + fmt(s.stability.fall_time_s, "%.2f") + " s (" + s.stability.fall_cause + ")"

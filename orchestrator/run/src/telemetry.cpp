@@ -24,6 +24,7 @@ TelemetryRecord make_record(long tick, const sim::PlantSensors& s, const std::ar
     l.contact = ls.contact;
     l.grf = ls.grf;
     l.fz = ls.foot_clearance;
+    l.energy = ls.energy;
     l.report = reports[i];
     for (std::size_t j = 0; j < 3; ++j) l.q[j] = ls.q[j];
   }
@@ -35,7 +36,7 @@ std::string telemetry_header() {
   std::string h = "tick,t,phase,x,y,z,roll,pitch,yaw,vx";
   for (const char* L : kLegNames)
     for (const char* c : {"alive", "contact", "grf", "fz", "gamma", "cpg1", "cpg2", "fe", "q1", "q2", "q3", "cmd1",
-                          "cmd2", "cmd3", "rfx2", "rfx3"})
+                          "cmd2", "cmd3", "rfx2", "rfx3", "energy"})
       h += std::string(",") + L + "_" + c;
   return h + ",loop_us";
 }
@@ -57,7 +58,7 @@ void append_csv_row(std::string& out, const TelemetryRecord& r) {
     out += l.alive ? ",1" : ",0";
     out += l.contact ? ",1" : ",0";
     for (double v : {l.grf, l.fz, l.report.gamma, l.report.cpg1, l.report.cpg2, l.report.fe, l.q[0], l.q[1], l.q[2],
-                     l.report.cmd[0], l.report.cmd[1], l.report.cmd[2], l.report.rfx2, l.report.rfx3})
+                     l.report.cmd[0], l.report.cmd[1], l.report.cmd[2], l.report.rfx2, l.report.rfx3, l.energy})
       num(out, v);
   }
   num(out, r.loop_us);

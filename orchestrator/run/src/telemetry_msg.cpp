@@ -32,6 +32,7 @@ msg::TelemetryRow to_msg(const TelemetryRecord& r, std::uint64_t run) {
     }
     t.rfx2(l.report.rfx2);
     t.rfx3(l.report.rfx3);
+    t.energy(l.energy);
     t.to_leg_us(l.latency.to_leg_us);
     t.compute_us(l.latency.compute_us);
     t.to_sim_us(l.latency.to_sim_us);
@@ -69,6 +70,7 @@ TelemetryRecord from_msg(const msg::TelemetryRow& m) {
     }
     l.report.rfx2 = t.rfx2();
     l.report.rfx3 = t.rfx3();
+    l.energy = t.energy();
     l.latency = {t.to_leg_us(), t.compute_us(), t.to_sim_us()};
   }
   r.loop_us = m.loop_us();

@@ -62,6 +62,7 @@ struct LegSetPoint {
 struct LegSensors {
   double q[3], qd[3];     // joint angles (rad) and velocities (rad/s)
   double tau[3];          // servo torques applied (N m)
+  double energy;          // J since t = 0: the sum over the physics steps of |tau omega| h of the leg's three servos
   double grf;             // vertical ground reaction force on the foot (N, continuous, >= 0 without noise)
   bool contact;           // grf above plant.contact_threshold
   double foot_clearance;  // the foot's lowest point above the surface under it (m; negative while penetrating)

@@ -58,6 +58,8 @@ struct AnalysisOptions {
   double max_duty_factor;      // every leg's duty factor over the final window at most this
   double min_swing_clearance_m;  // every leg's median swing clearance over the final window at least this (m)
   double min_speed_mps;        // forward speed over the final window at least this (m/s)
+  // Locomotion (locomotion_analysis.hpp)
+  double locomotion_window_s;  // speed, heading, cost of transport and steps over the last this many seconds (s)
   // Stability
   double fall_angle_rad;       // fallen when |roll| or |pitch| exceeds this (rad)
   double fall_z_m;             // fallen when the trunk origin's height z drops below this (m)
@@ -220,6 +222,28 @@ struct ObstacleResult {
   std::vector<ObstacleStage> stages;
 };
 
+// How well the robot walks over the last locomotion_window_s (locomotion_analysis.hpp has the definitions).
+struct LegLocomotion {
+  int strides = 0;                         // complete strides in the window
+  double stride_s = kNaN;                  // median period
+  double duty_factor = kNaN;               // median
+  double swing_clearance_m = kNaN;         // median
+  double stance_pieces_per_stride = kNaN;  // mean
+  double energy_j = kNaN;                  // servo work of this leg in the window
+};
+
+struct Locomotion {
+  double start_s = kNaN, end_s = kNaN;  // the window actually used
+  double speed_mps = kNaN;
+  double heading_change_rad = kNaN;
+  double lateral_drift_m = kNaN;
+  double displacement_m = kNaN;         // horizontal, trunk origin
+  double energy_j = kNaN;               // all legs
+  double mass_kg = kNaN;
+  double cost_of_transport = kNaN;
+  std::array<LegLocomotion, kLegs> legs;
+};
+
 struct GaitSummary {
   AnalysisOptions options;
   bool has_drop = false;  // some tick is in the running phase
@@ -239,6 +263,7 @@ struct GaitSummary {
   Learning learning;
   std::vector<FaultResult> faults;  // filled by analyze_faults (fault_analysis.hpp); empty without faults
   ObstacleResult obstacle;          // filled by analyze_obstacle (obstacle_analysis.hpp); present = false without
+  Locomotion locomotion;            // filled by analyze_locomotion (locomotion_analysis.hpp)
 };
 
 // Whether the window [a, b] is stable (step 5 above) in an analysed run.

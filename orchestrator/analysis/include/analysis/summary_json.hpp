@@ -10,6 +10,10 @@
 //          lf_rf_alternate, lh_rh_alternate, rh_follows_rf, lh_follows_lf, duty_factor_ok, swing_clearance_ok,
 //          speed_ok, no_fall, all}}
 //   motion: {distance_m, speed_last5_mps, speed_window_s}
+//   locomotion: {window: {start_s, end_s}, speed_mps, heading_change_rad, lateral_drift_m, displacement_m, energy_j,
+//                mass_kg, cost_of_transport, strides: {RF..}, stride_s: {RF..}, duty_factor: {RF..},
+//                swing_clearance_m: {RF..}, stance_pieces_per_stride: {RF..}, energy_leg_j: {RF..}}
+//               (locomotion_analysis.hpp: over the last locomotion_window_s)
 //   stability: {max_abs_roll, max_abs_pitch, min_z_m, fell, fall_time_s, fall_cause}
 //   learning: {gamma_mean: {RF..}, gamma_min: {..}, gamma_max: {..}  (final window),
 //              running: {gamma_mean, gamma_min, gamma_max}  (whole running phase)}
@@ -33,8 +37,8 @@
 namespace neuroloco::analysis {
 
 // The top-level keys of summary.json that the analysis writes (and replaces whole on a merge).
-inline constexpr std::array<const char*, 7> kAnalysisSummaryKeys = {"gait",   "motion",   "stability", "learning",
-                                                                    "faults", "obstacle", "analysis"};
+inline constexpr std::array<const char*, 8> kAnalysisSummaryKeys = {
+    "gait", "motion", "locomotion", "stability", "learning", "faults", "obstacle", "analysis"};
 
 // The sections above as one JSON object.
 Json summary_to_json(const GaitSummary& s);

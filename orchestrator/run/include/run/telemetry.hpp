@@ -31,6 +31,7 @@ struct LegLatency {
 struct LegRecord {
   bool alive = false, contact = false;
   double grf = 0, fz = 0;
+  double energy = 0;  // J since t = 0: the leg's servo work, sum of |tau omega| dt (cost of transport)
   LegReport report;
   std::array<double, 3> q{};
   LegLatency latency;

@@ -1,0 +1,30 @@
+// How well the robot walks, whatever its coordination: speed, heading, cost of transport and each foot's step
+// over the last locomotion_window_s of the run (analysis option; 10 s by default), from telemetry alone.
+//
+//   speed:          (x_end - x_a) / (t_end - t_a), a = the first tick of the window (m/s, along the world x axis);
+//   heading change: yaw_end - yaw_a, yaw unwrapped over the window (rad; + = turned left);
+//   lateral drift:  y_end - y_a (m);
+//   cost of transport: the servos' work in the window, the sum over the legs of the change of L_energy (each
+//                   the integral of |tau omega| over the physics steps), over m g times the trunk's horizontal
+//                   displacement in the window (the lab's definition); m is the robot's mass from its URDF.
+//   per leg, over the strides wholly inside the window (gait_analysis.hpp's strides): median stride, median duty
+//                   factor, median swing clearance, mean stance pieces per stride.
+// The window starts no earlier than the drop; NaN where a figure cannot be had (no stride, no energy column, no
+// mass, no displacement).
+#pragma once
+
+#include <string>
+
+#include "analysis/gait_analysis.hpp"
+#include "analysis/telemetry.hpp"
+
+namespace neuroloco::analysis {
+
+// `mass_kg` may be NaN (cost of transport then NaN too).
+Locomotion analyze_locomotion(const Telemetry& tel, const GaitSummary& gait, double window_s, double mass_kg);
+
+// The total mass (kg) of the robot a run directory's scenario.yaml names (its `robot` URDF, every link's
+// inertial mass); NaN when the file, the key or the URDF is missing or unreadable.
+double robot_mass_kg(const std::string& scenario_yaml);
+
+}  // namespace neuroloco::analysis

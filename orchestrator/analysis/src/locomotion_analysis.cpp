@@ -1,0 +1,106 @@
+#include "analysis/locomotion_analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <urdf_parser/urdf_parser.h>
+#include <yaml-cpp/yaml.h>
+
+namespace neuroloco::analysis {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kGravity = 9.81;  // m/s^2, as the plant's default
+
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+// The change of an angle from a to b along its samples, unwrapped (each tick-to-tick step taken in (-pi, pi]).
+double unwrapped_change(const std::vector<double>& a, std::size_t from, std::size_t to) {
+  double sum = 0;
+  for (std::size_t i = from + 1; i <= to; ++i) {
+    double d = a[i] - a[i - 1];
+    d -= 2 * kPi * std::round(d / (2 * kPi));
+    sum += d;
+  }
+  return sum;
+}
+
+}  // namespace
+
+Locomotion analyze_locomotion(const Telemetry& tel, const GaitSummary& gait, double window_s, double mass_kg) {
+  Locomotion out;
+  out.mass_kg = mass_kg;
+  if (!gait.has_drop || tel.size() == 0) return out;
+  std::size_t i1 = tel.size() - 1;
+  while (i1 > 0 && !tel.running[i1]) --i1;
+  std::size_t a = i1;
+  while (a > 0 && tel.running[a - 1] && tel.t[a - 1] >= tel.t[i1] - window_s - 1e-9) --a;
+  out.start_s = tel.t[a];
+  out.end_s = tel.t[i1];
+  const double dt = out.end_s - out.start_s;
+  if (dt > 0) out.speed_mps = (tel.x[i1] - tel.x[a]) / dt;
+  out.heading_change_rad = unwrapped_change(tel.yaw, a, i1);
+  out.lateral_drift_m = tel.y[i1] - tel.y[a];
+  out.displacement_m = std::hypot(tel.x[i1] - tel.x[a], tel.y[i1] - tel.y[a]);
+
+  double energy = 0;
+  bool have_energy = true;
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const auto l = static_cast<std::size_t>(leg);
+    LegLocomotion& lg = out.legs[l];
+    std::vector<double> stride, duty, clearance;
+    double pieces = 0;
+    for (const Stride& s : gait.legs[l].strides) {
+      if (s.onset_s < out.start_s - 1e-9 || s.next_onset_s > out.end_s + 1e-9) continue;
+      stride.push_back(s.period_s);
+      duty.push_back(s.duty_factor);
+      clearance.push_back(s.swing_clearance_m);
+      pieces += s.stance_pieces;
+    }
+    lg.strides = static_cast<int>(stride.size());
+    lg.stride_s = median(stride);
+    lg.duty_factor = median(duty);
+    lg.swing_clearance_m = median(clearance);
+    if (lg.strides > 0) lg.stance_pieces_per_stride = pieces / lg.strides;
+    const auto col = tel.extra.find(leg_column(leg, "energy"));
+    if (col != tel.extra.end() && col->second.size() == tel.size()) {
+      lg.energy_j = col->second[i1] - col->second[a];
+      energy += lg.energy_j;
+    } else {
+      have_energy = false;
+    }
+  }
+  if (have_energy) out.energy_j = energy;
+  if (have_energy && std::isfinite(mass_kg) && mass_kg > 0 && out.displacement_m > 0)
+    out.cost_of_transport = energy / (mass_kg * kGravity * out.displacement_m);
+  return out;
+}
+
+double robot_mass_kg(const std::string& scenario_yaml) {
+  namespace fs = std::filesystem;
+  if (!fs::is_regular_file(scenario_yaml)) return kNaN;
+  try {
+    const YAML::Node root = YAML::LoadFile(scenario_yaml);
+    if (!root.IsMap() || !root["robot"]) return kNaN;
+    const std::string urdf = root["robot"].as<std::string>();
+    if (!fs::is_regular_file(urdf)) return kNaN;
+    const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(urdf);
+    if (!model) return kNaN;
+    double m = 0;
+    for (const auto& [name, link] : model->links_)
+      if (link && link->inertial) m += link->inertial->mass;
+    return m > 0 ? m : kNaN;
+  } catch (const YAML::Exception&) {
+    return kNaN;
+  }
+}
+
+}  // namespace neuroloco::analysis
