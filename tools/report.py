@@ -3,10 +3,14 @@
 
 For each RUN_DIR it draws, as PNG into RUN_DIR/figures/: the gait diagram (stance black, swing white, one row per
 leg RF, RH, LF, LH, the drop marked), the feedback gains gamma per leg, the relative phases of RH, LF, LH to RF
-over time (from stance onsets, one point per RF stride), roll and pitch, and the forward displacement x; and it
-writes RUN_DIR/report.md embedding them with the figures of summary.json. Given several runs it also draws the
-same quantities side by side (compare.png) and overlaid (compare_overlay.png), with compare.md, into --out
-(default: the first run's directory).
+over time (from stance onsets, one point per RF stride), roll and pitch, the forward displacement x, the foot paths
+in each hip frame over the last 3 s of running (foot_path.png: forward kinematics of the measured joint angles, stance
+red, swing blue, the commanded path grey dotted; link lengths from the scenario's robot URDF), and the heading (yaw
+against time, and the trunk's path y against x; heading.png); and it writes RUN_DIR/report.md embedding them with
+the figures of summary.json (with its locomotion section when there). The foot-path and heading figures need the
+telemetry columns L_q1..3, L_cmd1..3 and y, yaw: without them (older runs) they are skipped with a note. Given
+several runs it also draws the same quantities side by side (compare.png) and overlaid (compare_overlay.png), with
+compare.md, into --out (default: the first run's directory).
 
 The gait figures come from the C++ analysis (analyze_run writes summary.json, stance.csv and gait_phases.csv);
 when those are missing or older than telemetry.csv this script runs analyze_run first. Run it with Debian's
@@ -20,6 +24,7 @@ import os
 import shutil
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
 
 import matplotlib
 
@@ -33,6 +38,10 @@ PHASE_LEGS = ["RH", "LF", "LH"]
 LEG_COLOURS = {"RF": "tab:blue", "RH": "tab:orange", "LF": "tab:green", "LH": "tab:red"}
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FIGURES = ["gait_diagram", "gamma", "relative_phase", "attitude", "displacement"]
+JOINT_COLUMNS = [f"{leg}_{c}{j}" for leg in LEGS for c in ("q", "cmd") for j in (1, 2, 3)]
+HEADING_COLUMNS = ["y", "yaw"]
+OPTIONAL_COLUMNS = HEADING_COLUMNS + JOINT_COLUMNS
+DEFAULT_LINKS = (0.200, 0.275)  # thigh, calf (knee to foot-sphere centre), m: laikago_like.urdf
 
 
 # ---------------------------------------------------------------- reading a run
@@ -53,6 +62,7 @@ def read_telemetry(path):
     missing = [w for w in want if w not in header]
     if missing:
         sys.exit(f"report: {path} lacks column(s) {', '.join(missing)}")
+    want += [w for w in OPTIONAL_COLUMNS if w in header]  # read when there (the foot-path and heading figures)
     idx = {h: i for i, h in enumerate(header)}
     rows = [r for r in csv.reader(line.rstrip("\r") for line in lines[1:] if line.strip()) if len(r) == len(header)]
     cols = {}
@@ -294,6 +304,129 @@ OBSTACLE_HEADER = ("| stage | t (s) | dx (m) | roll mean +- std (max abs) | pitc
                    "| trunk z (m) |", "|---|---|---|---|---|---|---|")
 
 
+def scenario_robot(run_dir):
+    """The URDF path of the run's scenario.yaml (top-level key robot), or None."""
+    p = os.path.join(run_dir, "scenario.yaml")
+    if not os.path.exists(p):
+        return None
+    with open(p) as f:
+        for line in f:
+            if line.startswith("robot:"):
+                return line.split(":", 1)[1].split("#")[0].strip().strip("\"'") or None
+    return None
+
+
+def origin_z(e):
+    o = e.find("origin")
+    return abs(float(o.get("xyz", "0 0 0").split()[2])) if o is not None else 0.0
+
+
+def link_lengths(run_dir):
+    """(L1, L2, note) of the run's robot: L1 = |z| of joint RF_knee's origin; L2 = the |z| of the joint origins from
+    the knee's child down to the link with a collision sphere (plus that sphere's own origin, 0 in laikago_like).
+    DEFAULT_LINKS when the URDF cannot be read."""
+    urdf = scenario_robot(run_dir)
+    try:
+        root = ET.parse(urdf).getroot()
+        joints = root.findall("joint")
+        links = {link.get("name"): link for link in root.findall("link")}
+        knee = next(j for j in joints if j.get("name") == "RF_knee")
+        link, l2 = knee.find("child").get("link"), 0.0
+        for _ in range(len(joints)):
+            spheres = [c for c in links[link].findall("collision") if c.find("geometry/sphere") is not None]
+            if spheres:
+                return origin_z(knee), l2 + origin_z(spheres[0]), f"from {os.path.basename(urdf)}"
+            j = next(j for j in joints if j.find("parent").get("link") == link)
+            l2, link = l2 + origin_z(j), j.find("child").get("link")
+    except (TypeError, OSError, ValueError, LookupError, AttributeError, StopIteration, ET.ParseError):
+        pass
+    return DEFAULT_LINKS + (f"(DEFAULTS: URDF not read, {urdf or 'no robot in scenario.yaml'})",)
+
+
+def foot_xz(q1, q2, q3, l1, l2):
+    """The foot in the hip frame (x forward, z up) from hip1, hip2 (+ forward) and knee (+ flexes): the chain in the
+    leg's sagittal plane, that plane tilted by the abduction hip1."""
+    x = l1 * np.sin(q2) + l2 * np.sin(q2 + q3)
+    z = -(l1 * np.cos(q2) + l2 * np.cos(q2 + q3)) * np.cos(q1)
+    return x, z
+
+
+FOOT_GRID = [["LF", "RF"], ["LH", "RH"]]  # the robot seen from the side: fore legs on top
+
+
+def draw_foot_path(run, path):
+    """Per leg, the foot in its hip frame over the last 3 s of the running phase: measured (red stance, blue swing)
+    and commanded (grey dotted), by forward kinematics of the joint angles."""
+    tel = run.tel
+    l1, l2, note = link_lengths(run.dir)
+    t, keep = tel["t"], tel["phase"] if tel["phase"].any() else np.ones(len(tel["t"]), bool)
+    keep = keep & (t >= t[keep][-1] - 3.0)
+    loc = run.summary.get("locomotion") or {}
+    fig, axs = plt.subplots(2, 2, figsize=(9, 7), sharex=True, sharey=True)
+    for r, row in enumerate(FOOT_GRID):
+        for c, leg in enumerate(row):
+            ax = axs[r][c]
+            x, z = foot_xz(*(tel[f"{leg}_q{j}"][keep] for j in (1, 2, 3)), l1, l2)
+            cx, cz = foot_xz(*(tel[f"{leg}_cmd{j}"][keep] for j in (1, 2, 3)), l1, l2)
+            stance = tel[f"{leg}_contact"][keep] >= 0.5
+            ax.plot(cx, cz, ":", color="0.45", lw=1, label="commanded")
+            ax.plot(x[stance], z[stance], ".", ms=4, color="tab:red", label="stance (measured)")
+            ax.plot(x[~stance], z[~stance], ".", ms=4, color="tab:blue", label="swing (measured)")
+            cl = (loc.get("swing_clearance_m") or {}).get(leg)
+            ax.set_title(f"{leg}: swing clearance {fmt(cl * 1000 if cl is not None else None, '{:.1f}')} mm, "
+                         f"duty factor {fmt((loc.get('duty_factor') or {}).get(leg), '{:.2f}')}", fontsize=9)
+            ax.set_aspect("equal")
+            ax.grid(alpha=0.3)
+        axs[r][0].set_ylabel("z up (m)")
+    for ax in axs[1]:
+        ax.set_xlabel("x forward (m)")
+    axs[0][1].legend(loc="upper right", fontsize=7, framealpha=0.9)
+    (x0, x1), (z0, z1) = axs[0][0].get_xlim(), axs[0][0].get_ylim()
+    fig.set_size_inches(9, min(10, max(4, 2 * 4 * (z1 - z0) / (x1 - x0) + 1.8)))  # equal aspect: fit the height
+    fig.suptitle(f"Foot paths in the hip frame, {t[keep][0]:.1f}-{t[keep][-1]:.1f} s, by forward kinematics of the "
+                 f"joint angles\nL1 {l1:.3f} m, L2 {l2:.3f} m {note}", fontsize=9)
+    return finish(fig, path)
+
+
+def draw_heading(run, path):
+    """Yaw against time with the locomotion window shaded, and the trunk's path y against x."""
+    tel, loc = run.tel, run.summary.get("locomotion") or {}
+    w = loc.get("window") or {}
+    fig, axs = plt.subplots(1, 2, figsize=(11, 3.8), gridspec_kw={"width_ratios": [3, 2]})
+    axs[0].plot(tel["t"], unwrapped(tel["yaw"]), lw=1, color="tab:blue", label="yaw")
+    mark_events(axs[0], run)
+    axs[1].plot(tel["x"], tel["y"], lw=1, color="tab:blue", label="trunk path")
+    if w.get("start_s") is not None and w.get("end_s") is not None:
+        axs[0].axvspan(w["start_s"], w["end_s"], color="tab:orange", alpha=0.12, lw=0, label="locomotion window")
+        inw = (tel["t"] >= w["start_s"]) & (tel["t"] <= w["end_s"])
+        axs[1].plot(tel["x"][inw], tel["y"][inw], lw=4, color="tab:orange", alpha=0.4, label="locomotion window")
+    if run.drop is not None:
+        i = min(np.searchsorted(tel["t"], run.drop), len(tel["t"]) - 1)
+        axs[1].plot(tel["x"][i], tel["y"][i], "v", color="tab:purple", label="drop")
+    axs[0].set_xlabel("time (s)")
+    axs[0].set_ylabel("yaw, unwrapped (rad)")
+    axs[1].set_xlabel("x (m)")
+    axs[1].set_ylabel("y (m)")
+    axs[1].set_aspect("equal", adjustable="datalim")
+    for a in axs:
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7, framealpha=0.9)
+    fig.suptitle(f"Heading change {fmt(loc.get('heading_change_rad'))} rad, lateral drift "
+                 f"{fmt(loc.get('lateral_drift_m'))} m over the locomotion window {fmt(w.get('start_s'), '{:.1f}')}-"
+                 f"{fmt(w.get('end_s'), '{:.1f}')} s" if loc else "Heading and path (no locomotion section in "
+                 "summary.json)", fontsize=9)
+    return finish(fig, path)
+
+
+def lacking(run, cols, what):
+    """The columns of cols the telemetry lacks, with a one-line note on stderr when there are any."""
+    missing = [c for c in cols if c not in run.tel]
+    if missing:
+        print(f"report: {run.name}: telemetry lacks {', '.join(missing[:4])}{' ...' if len(missing) > 4 else ''}; "
+              f"no {what} figure", file=sys.stderr)
+    return missing
+
+
 def finish(fig, path, layout=True):
     if layout:
         fig.tight_layout()
@@ -370,6 +503,10 @@ def draw_run(run):
     ax.set_xlabel("time (s)")
     ax.grid(alpha=0.3)
     out["displacement"] = finish(fig, os.path.join(fig_dir, "displacement.png"))
+    if not lacking(run, JOINT_COLUMNS, "foot-path"):
+        out["foot_path"] = draw_foot_path(run, os.path.join(fig_dir, "foot_path.png"))
+    if not lacking(run, HEADING_COLUMNS, "heading"):
+        out["heading"] = draw_heading(run, os.path.join(fig_dir, "heading.png"))
     if run.summary.get("obstacle"):
         out["obstacle"] = draw_obstacle(run, os.path.join(fig_dir, "obstacle.png"))
     return out
@@ -427,6 +564,36 @@ def yes(b):
     return "yes" if b else "**no**"
 
 
+def locomotion_rows(lo):
+    """Rows of the main table from summary.json "locomotion" (none for runs analysed before it existed)."""
+    if not lo:
+        return []
+    w = lo.get("window") or {}
+    return [f"| locomotion window | {fmt(w.get('start_s'), '{:.2f}')}-{fmt(w.get('end_s'), '{:.2f}')} s |",
+            f"| speed (window) | {fmt(lo.get('speed_mps'))} m/s |",
+            f"| heading change (window) | {fmt(lo.get('heading_change_rad'))} rad |",
+            f"| lateral drift (window) | {fmt(lo.get('lateral_drift_m'))} m |",
+            f"| cost of transport (window) | {fmt(lo.get('cost_of_transport'), '{:.2f}')} |",
+            f"| energy, mass (window) | {fmt(lo.get('energy_j'), '{:.1f}')} J, {fmt(lo.get('mass_kg'), '{:.1f}')} kg |"]
+
+
+def locomotion_leg_rows(lo):
+    if not lo:
+        return []
+    w = lo.get("window") or {}
+    out = ["", f"Per leg over the locomotion window {fmt(w.get('start_s'), '{:.2f}')}-{fmt(w.get('end_s'), '{:.2f}')} "
+           "s:", "", "| leg | strides | stride (s) | duty factor | swing clearance (mm) | stance pieces / stride | "
+           "energy (J) |", "|---|---|---|---|---|---|---|"]
+    for leg in LEGS:
+        cl = (lo.get("swing_clearance_m") or {}).get(leg)
+        out.append(f"| {leg} | {(lo.get('strides') or {}).get(leg)} | {fmt((lo.get('stride_s') or {}).get(leg))} | "
+                   f"{fmt((lo.get('duty_factor') or {}).get(leg), '{:.2f}')} | "
+                   f"{fmt(cl * 1000 if cl is not None else None, '{:.1f}')} | "
+                   f"{fmt((lo.get('stance_pieces_per_stride') or {}).get(leg), '{:.2f}')} | "
+                   f"{fmt((lo.get('energy_leg_j') or {}).get(leg), '{:.1f}')} |")
+    return out
+
+
 def summary_tables(run):
     s = run.summary
     g, m, st, ln = s.get("gait", {}), s.get("motion", {}), s.get("stability", {}), s.get("learning", {})
@@ -446,8 +613,9 @@ def summary_tables(run):
         out.append(f"| phase {leg} - RF (final window) | {fmt(p.get('mean'))} +- {fmt(p.get('std'))} "
                    f"cycle (n {p.get('n')}) |")
     out += [f"| distance after the drop | {fmt(m.get('distance_m'))} m |",
-            f"| speed, last {fmt(m.get('speed_window_s'), '{:.0f}')} s | {fmt(m.get('speed_last5_mps'))} m/s |",
-            f"| max abs roll / pitch | {fmt(st.get('max_abs_roll'))} / {fmt(st.get('max_abs_pitch'))} rad |",
+            f"| speed, last {fmt(m.get('speed_window_s'), '{:.0f}')} s | {fmt(m.get('speed_last5_mps'))} m/s |"]
+    out += locomotion_rows(s.get("locomotion"))
+    out += [f"| max abs roll / pitch | {fmt(st.get('max_abs_roll'))} / {fmt(st.get('max_abs_pitch'))} rad |",
             f"| fell | {'**yes** at ' + fmt(st.get('fall_time_s'), '{:.2f}') + ' s (' + str(st.get('fall_cause')) + ')' if st.get('fell') else 'no'} |",
             ""]
     out += ["| leg | stride (s) | duty factor | swing clearance (mm) | stance pieces / stride | strides | "
@@ -461,6 +629,7 @@ def summary_tables(run):
             f"{g.get('strides_in_window', {}).get(leg)} | {g.get('contact_flickers_ignored', {}).get(leg)} | "
             f"{fmt(ln.get('gamma_mean', {}).get(leg))} [{fmt(ln.get('gamma_min', {}).get(leg))}, "
             f"{fmt(ln.get('gamma_max', {}).get(leg))}] |")
+    out += locomotion_leg_rows(s.get("locomotion"))
     if s.get("obstacle"):
         out += ["", f"Obstacle: {obstacle_title(run)}.", ""] + list(OBSTACLE_HEADER) + obstacle_rows(run)
     ck = g.get("checks", {})
@@ -484,6 +653,7 @@ def write_report(run, figs):
     captions = {"gait_diagram": "Gait diagram (stance black)", "gait_diagram_last5": "Gait diagram, last 5 s",
                 "gamma": "Feedback gains", "relative_phase": "Relative phases",
                 "attitude": "Roll and pitch", "displacement": "Forward displacement",
+                "foot_path": "Foot paths in the hip frame", "heading": "Heading and path",
                 "obstacle": "Obstacle stages"}
     for key, path in figs.items():
         lines.append(f"![{captions.get(key, key)}]({os.path.relpath(path, run.dir)})")
