@@ -4,8 +4,16 @@
 //
 //   plant_bench                         # everything, 5 runs each, median reported
 //   plant_bench --mode stand --seconds 2 --runs 1    # a fixed short run (scripts/callgrind_plant.sh uses it)
-// Options: --mode stand|trot|clean|accuracy|all, --seconds S (simulated, per run), --runs N, --substeps N,
-// --urdf PATH, --set key=value (a plant parameter, repeatable); --params lists every parameter.
+// Options: --mode stand|trot|clean|accuracy|gait|all, --seconds S (simulated, per run), --runs N, --substeps N,
+// --urdf PATH, --set key=value (a plant or terrain parameter, repeatable); --params lists every parameter.
+//
+//   plant_bench --mode gait --gait walk --freq 1.3 --duty 0.72 --stroke 0.16 --lift 0.10
+// walks the body with an ideal foot path, no neural circuit: each foot follows a straight stance line and a
+// smooth swing in its hip frame, by inverse kinematics, with a trot's or a diagonal-sequence walk's lags;
+// it reports speed, heading, drift and falls over the last 10 s (docs/locomotion.md uses it to tell the body's
+// limits from the foot path's). --gait trot|walk|pace, --freq Hz, --duty, --stroke m (foot travel in stance),
+// --lift m (swing height), --height m (hip to foot-sphere centre in stance), --hip1 rad, --x0 m (stance centre
+// ahead of the hip), --seeds N (landing phases spread over the cycle).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -16,6 +24,7 @@
 #include <vector>
 
 #include "simulator/plant.hpp"
+#include "simulator/robot_model.hpp"
 
 using namespace neuroloco;
 using namespace neuroloco::sim;
@@ -28,16 +37,28 @@ struct Options {
   int runs = 5;
   int substeps = 0;  // 0: the default
   std::string urdf = std::string(NEUROLOCO_ROBOTS_DIR) + "/laikago_like.urdf";
-  std::vector<std::pair<std::string, std::string>> sets;  // --set key=value (plant parameters)
+  std::vector<std::pair<std::string, std::string>> sets;  // --set key=value (plant or terrain parameters)
+  // --mode gait
+  std::string gait = "trot";
+  double freq = 1.8, duty = 0.6, stroke = 0.15, lift = 0.08, height = 0.39, hip1 = 0.0855, x0 = 0.0;
+  int seeds = 1;
 };
 
 Options g_options;
 
 PlantParams params_with(int substeps) {
   PlantParams p = plant_param_table().defaults();
-  for (const auto& [k, v] : g_options.sets) plant_param_table().set(p, k, v, "--set");
+  for (const auto& [k, v] : g_options.sets)
+    if (k.rfind("obstacle.", 0) != 0) plant_param_table().set(p, k, v, "--set");
   if (substeps > 0) p.substeps = substeps;
   return p;
+}
+
+TerrainParams terrain_with() {
+  TerrainParams t = terrain_param_table().defaults();
+  for (const auto& [k, v] : g_options.sets)
+    if (k.rfind("obstacle.", 0) == 0) terrain_param_table().set(t, k, v, "--set");
+  return t;
 }
 
 std::array<LegSetPoint, kLegs> stand_pose(const PlantParams& p) {
@@ -212,6 +233,78 @@ void report_accuracy(const Options& o) {
               ten.seconds, t1.distance, t2.distance, pct(t1.distance, t2.distance), t1.dx, t2.dx, pct(t1.dx, t2.dx));
 }
 
+// The scripted Cartesian gait (--mode gait): per leg, phase u = frac(f t + lag); stance (u < duty) moves the foot
+// from x0 + stroke/2 to x0 - stroke/2 at the stance height, swing brings it back with a raised-cosine x and a
+// sine-squared lift (zero vertical speed at lift-off and touchdown). Inverse kinematics of the leg's sagittal plane (thigh L1, calf L2 from the URDF), knee flexed.
+void report_gait(const Options& o) {
+  constexpr double kPi = 3.14159265358979323846;
+  static const std::array<std::pair<const char*, std::array<double, kLegs>>, 3> kLags{
+      {{"trot", {0, 0.5, 0.5, 0}}, {"walk", {0, 0.25, 0.5, 0.75}}, {"pace", {0, 0, 0.5, 0.5}}}};
+  const std::array<double, kLegs>* lag = nullptr;
+  for (const auto& [name, l] : kLags)
+    if (o.gait == name) lag = &l;
+  if (!lag) throw std::invalid_argument("--gait " + o.gait + ": expected trot, walk or pace");
+  if (!(o.duty > 0 && o.duty < 1) || !(o.freq > 0))
+    throw std::invalid_argument("--duty must lie in (0, 1) and --freq be > 0");
+  const RobotDesc robot = load_urdf(o.urdf);
+  const double L1 = robot.joint("RF_knee").origin.p.norm();
+  const double L2 = robot.joint(robot.has_joint("RF_ankle") ? "RF_ankle" : "RF_foot_spring").origin.p.norm();
+  auto ik = [&](double x, double z, double& q2, double& q3) {
+    const double c = std::clamp((x * x + z * z - L1 * L1 - L2 * L2) / (2 * L1 * L2), -1.0, 1.0);
+    q3 = std::acos(c);
+    q2 = std::atan2(x, -z) - std::atan2(L2 * std::sin(q3), L1 + L2 * std::cos(q3));
+  };
+  const double hold = 2.0, end = std::max(o.seconds, hold + 12.0);
+  std::printf("gait   scripted %s, %.2f Hz, duty %.2f, stroke %.3f m, lift %.3f m, stance height %.3f m, %s:\n",
+              o.gait.c_str(), o.freq, o.duty, o.stroke, o.lift, o.height, o.urdf.c_str());
+  for (int seed = 0; seed < o.seeds; ++seed) {
+    const PlantParams p = params_with(o.substeps);
+    Plant plant(o.urdf, p, terrain_with(), 60.0, hold);
+    const double shift = static_cast<double>(seed) / o.seeds;  // the landing phase
+    const long ticks = std::lround(end * 60.0);
+    double xa = 0, ya = 0, yaw_a = 0, yaw = 0, yaw_prev = 0, fall_t = -1;
+    std::array<double, kLegs> peak{}, sum_peak{};
+    std::array<int, kLegs> swings{};
+    PlantSensors s = plant.sensors();
+    for (long k = 0; k < ticks; ++k) {
+      const double t = static_cast<double>(k) / 60.0;
+      std::array<LegSetPoint, kLegs> sp{};
+      for (int l = 0; l < kLegs; ++l) {
+        const double u = std::fmod(o.freq * t + (*lag)[static_cast<std::size_t>(l)] + shift + 10.0, 1.0);
+        double x, z = -o.height;
+        if (u < o.duty) {
+          x = o.x0 + o.stroke * (0.5 - u / o.duty);
+        } else {
+          const double w = (u - o.duty) / (1 - o.duty);
+          x = o.x0 + o.stroke * (0.5 * (1 - std::cos(kPi * w)) - 0.5);
+          z += o.lift * std::sin(kPi * w) * std::sin(kPi * w);  // lifts and lands with zero vertical speed
+        }
+        double q2 = 0, q3 = 0;
+        ik(x, z, q2, q3);
+        sp[static_cast<std::size_t>(l)] = {{o.hip1, q2, q3}};
+      }
+      s = plant.step(sp);
+      double dy = s.body.yaw - yaw_prev;
+      dy -= 2 * kPi * std::round(dy / (2 * kPi));
+      yaw += dy;
+      yaw_prev = s.body.yaw;
+      if (fall_t < 0 && (std::abs(s.body.roll) > 0.5 || std::abs(s.body.pitch) > 0.5 || s.body.z < 0.1)) fall_t = s.t;
+      if (k == ticks - 600) xa = s.body.x, ya = s.body.y, yaw_a = yaw;
+      if (k > ticks - 600)
+        for (std::size_t l = 0; l < kLegs; ++l) {
+          if (!s.legs[l].contact) peak[l] = std::max(peak[l], s.legs[l].foot_clearance);
+          else if (peak[l] > 0) sum_peak[l] += peak[l], ++swings[l], peak[l] = 0;
+        }
+    }
+    std::printf("  landing phase %.2f: speed %.3f m/s (x), lateral drift %+.3f m, heading change %+.3f rad over the "
+                "last 10 s; %s; mean swing clearance (mm)",
+                shift, (s.body.x - xa) / 10.0, s.body.y - ya, yaw - yaw_a,
+                fall_t < 0 ? "no fall" : ("FELL at " + std::to_string(fall_t) + " s").c_str());
+    for (std::size_t l = 0; l < kLegs; ++l) std::printf(" %s %.0f", kLegNames[l], swings[l] ? 1e3 * sum_peak[l] / swings[l] : 0.0);
+    std::printf("\n");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -231,6 +324,15 @@ int main(int argc, char** argv) {
     else if (a == "--runs") o.runs = std::atoi(next().c_str());
     else if (a == "--substeps") o.substeps = std::atoi(next().c_str());
     else if (a == "--urdf") o.urdf = next();
+    else if (a == "--gait") o.gait = next();
+    else if (a == "--freq") o.freq = std::atof(next().c_str());
+    else if (a == "--duty") o.duty = std::atof(next().c_str());
+    else if (a == "--stroke") o.stroke = std::atof(next().c_str());
+    else if (a == "--lift") o.lift = std::atof(next().c_str());
+    else if (a == "--height") o.height = std::atof(next().c_str());
+    else if (a == "--hip1") o.hip1 = std::atof(next().c_str());
+    else if (a == "--x0") o.x0 = std::atof(next().c_str());
+    else if (a == "--seeds") o.seeds = std::atoi(next().c_str());
     else if (a == "--params") {
       std::printf("%s%s", plant_param_table().describe().c_str(), terrain_param_table().describe().c_str());
       return 0;
@@ -245,8 +347,9 @@ int main(int argc, char** argv) {
       o.sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
     }
     else {
-      std::fprintf(stderr, "usage: plant_bench [--mode stand|trot|clean|accuracy|all] [--seconds S] [--runs N] "
-                           "[--substeps N] [--urdf PATH] [--set key=value]... | --params\n");
+      std::fprintf(stderr, "usage: plant_bench [--mode stand|trot|clean|accuracy|gait|all] [--seconds S] [--runs N] "
+                           "[--substeps N] [--urdf PATH] [--set key=value]... [--gait trot|walk|pace --freq HZ "
+                           "--duty D --stroke M --lift M --height M --hip1 RAD --x0 M --seeds N] | --params\n");
       return a == "--help" ? 0 : 2;
     }
   }
@@ -261,6 +364,7 @@ int main(int argc, char** argv) {
     if (o.mode == "trot" || o.mode == "all") report_rtf(o, true);
     if (o.mode == "clean" || o.mode == "all") report_clean(o);
     if (o.mode == "accuracy" || o.mode == "all") report_accuracy(o);
+    if (o.mode == "gait") report_gait(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "plant_bench: %s\n", e.what());
     return 1;
