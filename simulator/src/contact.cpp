@@ -55,10 +55,14 @@ double clearance(const Vec3& c, double r, const TerrainGeometry& t) {
 
 Vec3 contact_force(const SurfaceContact& k, const Vec3& v, double r, const ContactModel& m,
                    const TangentState& cur, double h, TangentState& next) {
-  // Normal: Hunt-Crossley on Hertz, F_n = K d^1.5 (1 + 1.5 c d_dot), K = 4/3 E* sqrt(r).
+  // Normal: Hunt-Crossley on Hertz, F_n = K d^1.5 (1 + 1.5 c d_dot), K = 4/3 E* sqrt(r); its damping coefficient
+  // 1.5 c K d^1.5 (N s/m) saturates at max_damping (the plant keeps that below m/h of the lightest body with a
+  // contact sphere, where explicit integration of the damper stays stable).
   const double vn = SimTK::dot(v, k.n);  // > 0 separating
   const double K = (4.0 / 3.0) * m.modulus * std::sqrt(r);
-  const double fn = std::max(0.0, K * k.depth * std::sqrt(k.depth) * (1.0 - 1.5 * m.dissipation * vn));
+  const double elastic = K * k.depth * std::sqrt(k.depth);
+  const double damping = std::min(1.5 * m.dissipation * elastic, m.max_damping);
+  const double fn = std::max(0.0, elastic - damping * vn);
 
   // Tangential: anchor spring from touchdown (s = 0 at touchdown), kept in the tangent plane.
   const Vec3 vt = v - vn * k.n;

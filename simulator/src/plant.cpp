@@ -24,11 +24,11 @@ const ParamTable<PlantParams>& plant_param_table() {
           {"substeps", &P::substeps, 12, 1, 256, "1",
            "physics steps per control period (fixed-step semi-explicit Euler; 12 at 60 Hz = 1.39 ms)"},
           {"gravity", &P::gravity, 9.81, 0, 20, "m/s^2", "gravitational acceleration"},
-          {"servo.hip1.kp", &P::hip1_kp, 150, 0, 5000, "N m/rad", "hip1 servo stiffness"},
+          {"servo.hip1.kp", &P::hip1_kp, 500, 0, 5000, "N m/rad", "hip1 servo stiffness"},
           {"servo.hip1.kd", &P::hip1_kd, 3, 0, 100, "N m s/rad", "hip1 servo damping"},
-          {"servo.hip2.kp", &P::hip2_kp, 400, 0, 5000, "N m/rad", "hip2 servo stiffness"},
+          {"servo.hip2.kp", &P::hip2_kp, 800, 0, 5000, "N m/rad", "hip2 servo stiffness"},
           {"servo.hip2.kd", &P::hip2_kd, 5, 0, 100, "N m s/rad", "hip2 servo damping"},
-          {"servo.knee.kp", &P::knee_kp, 400, 0, 5000, "N m/rad", "knee servo stiffness"},
+          {"servo.knee.kp", &P::knee_kp, 800, 0, 5000, "N m/rad", "knee servo stiffness"},
           {"servo.knee.kd", &P::knee_kd, 5, 0, 100, "N m s/rad", "knee servo damping"},
           {"servo.rotor.hip1", &P::rotor_hip1, 0.004, 0, 0.1, "kg m^2", "hip1 reflected rotor inertia"},
           {"servo.rotor.hip2", &P::rotor_hip2, 0.004, 0, 0.1, "kg m^2", "hip2 reflected rotor inertia"},
@@ -37,11 +37,13 @@ const ParamTable<PlantParams>& plant_param_table() {
           {"stop.damping", &P::stop_damping, 2, 0, 100, "N m s/rad", "joint end-stop damping (only beyond the range)"},
           {"stop.linear_stiffness", &P::stop_linear_stiffness, 40000, 0, 1e7, "N/m",
            "prismatic (foot spring) end-stop stiffness beyond the URDF travel"},
-          {"foot.stiffness", &P::foot_stiffness, 20000, 1000, 1e6, "N/m", "foot spring stiffness (compression)"},
+          {"foot.stiffness", &P::foot_stiffness, 20000, 1000, 1e6, "N/m", "foot spring stiffness, for a URDF with a prismatic <leg>_foot_spring"},
           {"foot.damping", &P::foot_damping, 30, 0, 1000, "N s/m", "foot spring damping"},
           {"contact.modulus", &P::contact_modulus, 2e6, 1e4, 1e9, "Pa",
            "Hertz plane-strain modulus E* of foot and trunk contact"},
-          {"contact.dissipation", &P::contact_dissipation, 0.2, 0, 10, "s/m", "Hunt-Crossley dissipation c"},
+          {"contact.dissipation", &P::contact_dissipation, 1.1, 0, 10, "s/m", "Hunt-Crossley dissipation c"},
+          {"contact.max_damping", &P::contact_max_damping, 200, 0, 1e5, "N s/m",
+           "the normal damping 1.5 c F_hertz saturates here (the foot pad's; explicit steps need it below m/h)"},
           {"contact.mu_static", &P::mu_static, 0.9, 0, 3, "1", "static friction coefficient (stick below mu_s N)"},
           {"contact.mu_dynamic", &P::mu_dynamic, 0.8, 0, 3, "1", "dynamic friction coefficient (slide at mu_d N)"},
           {"contact.tangent_stiffness", &P::tangent_stiffness, 5000, 10, 1e6, "N/m",
@@ -361,8 +363,19 @@ Plant::Plant(const std::string& urdf_path, const PlantParams& params, const Terr
   f.terrain.box = Box{Vec3(terrain.obstacle_distance, -terrain.obstacle_width / 2, 0),
                       Vec3(terrain.obstacle_distance + terrain.obstacle_depth, terrain.obstacle_width / 2,
                            terrain.obstacle_height)};
-  f.model = {params.contact_modulus, params.contact_dissipation, params.mu_static, params.mu_dynamic,
-             params.tangent_stiffness, params.tangent_damping};
+  // The contact's normal damper acts on the bodies that carry contact spheres: semi-explicit Euler integrates it
+  // stably while max_damping * h stays below the lightest such body's mass (a limp leg's foot slammed into the
+  // ground blew up above it). Refuse what is known to blow up, as for the servos' kd.
+  double lightest = 1e300;
+  for (const auto& sp : f.spheres) lightest = std::min(lightest, sm.matter.getMobilizedBody(sp.body).getBodyMass(m.state));
+  if (params.contact_max_damping * m.h > lightest)
+    throw std::invalid_argument("plant: contact max_damping " + format_number(params.contact_max_damping) +
+                                " N s/m with a physics step of " + format_number(m.h) + " s exceeds m/h = " +
+                                format_number(lightest / m.h) + " of the lightest body with a contact sphere (" +
+                                format_number(lightest) + " kg): the integrator goes unstable; raise plant.substeps "
+                                "or lower plant.contact.max_damping");
+  f.model = {params.contact_modulus, params.contact_dissipation, params.contact_max_damping, params.mu_static,
+             params.mu_dynamic, params.tangent_stiffness, params.tangent_damping};
   f.h = m.h;
   f.root = sm.root;
   f.cur.assign(f.spheres.size() * kSurfaces, TangentState{});

@@ -6,6 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <unistd.h>
 #include <random>
 
 #include "simulator/contact.hpp"
@@ -74,7 +79,7 @@ TEST(Plant, StandsStillUnderTheServos) {
       EXPECT_TRUE(l.contact);
       EXPECT_LT(l.foot_clearance, 0);  // pressed into the ground a little
       EXPECT_GT(l.foot_clearance, -0.006);
-      EXPECT_GT(l.spring, 0);  // the foot spring carries the load
+      EXPECT_EQ(l.spring, 0);  // the foot is rigid: no spring
     }
     z_min = std::min(z_min, s.body.z);
     z_max = std::max(z_max, s.body.z);
@@ -86,6 +91,37 @@ TEST(Plant, StandsStillUnderTheServos) {
   EXPECT_NEAR(end.body.y, y0, 0.003);
   EXPECT_NEAR(end.body.roll, 0, 0.01);
   EXPECT_NEAR(end.body.pitch, 0, 0.02);
+}
+
+// A URDF may give each foot a prismatic <leg>_foot_spring instead of the rigid ankle: the plant then applies
+// plant.foot.stiffness/damping and reports the compression, which carries the standing load along the calf
+// (k q = the foot's vertical force times the cosine of the calf's angle from vertical, hip2 + knee).
+TEST(Plant, ASprungFootVariantCarriesTheLoadOnItsSpring) {
+  std::ifstream in(kRobot);
+  std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* leg : {"RF", "RH", "LF", "LH"}) {
+    const std::string fixed = std::string("<joint name=\"") + leg + "_ankle\" type=\"fixed\">";
+    const auto at = urdf.find(fixed);
+    ASSERT_NE(at, std::string::npos) << leg;
+    urdf.replace(at, fixed.size(), std::string("<joint name=\"") + leg + "_foot_spring\" type=\"prismatic\">");
+    const auto axis = urdf.find("<axis xyz=\"0 0 1\"/>", at);
+    ASSERT_NE(axis, std::string::npos);
+    urdf.insert(axis + 20, "\n    <limit lower=\"-0.005\" upper=\"0.03\" effort=\"1000\" velocity=\"10\"/>");
+  }
+  const std::string path = ::testing::TempDir() + "/sprung_" + std::to_string(::getpid()) + ".urdf";
+  std::ofstream(path) << urdf;
+  PlantParams p = defaults();
+  p.contact_max_damping = 150;  // the sprung part (0.24 kg) is lighter than the rigid calf and foot
+  Plant plant(path, p, flat(), 60, 0);
+  PlantSensors s{};
+  for (int k = 0; k < 4 * 60; ++k) s = plant.step(pose(p));
+  for (const auto& l : s.legs) {
+    EXPECT_GT(l.spring, 0.0);
+    const double along_calf = l.grf * std::cos(p.initial_hip2 + p.initial_knee);
+    EXPECT_NEAR(p.foot_stiffness * l.spring, along_calf, 0.1 * along_calf);  // the spring carries the foot's load
+  }
+  EXPECT_NEAR(total_grf(s), plant.total_mass() * p.gravity, 0.02 * plant.total_mass() * p.gravity);
+  std::remove(path.c_str());
 }
 
 TEST(Plant, DoesNotCreepUnderASidewaysPush) {
@@ -391,6 +427,11 @@ TEST(Plant, RefusesBadSetup) {
   p.knee_kd = 50;  // kd * h far beyond the stability limit of the integrator
   EXPECT_THROW(Plant(kRobot, p, flat(), 60, 0), std::invalid_argument);
   p = defaults();
+  p.contact_max_damping = 400;  // h * 400 N s/m above the 0.3 kg of a calf with its foot
+  EXPECT_THROW(Plant(kRobot, p, flat(), 60, 0), std::invalid_argument);
+  p.substeps = 24;  // at half the step it is stable again
+  EXPECT_NO_THROW(Plant(kRobot, p, flat(), 60, 0));
+  p = defaults();
   p.mu_dynamic = 2.0;  // above mu_static
   EXPECT_THROW(Plant(kRobot, p, flat(), 60, 0), ParamError);
   EXPECT_THROW(plant_param_table().load(YAML::Load("plant: {contact: {modulus: -1}}")["plant"], "s.yaml"), ParamError);
@@ -424,8 +465,25 @@ TEST(Contact, SphereAgainstGroundAndBox) {
   EXPECT_NEAR(clearance(SimTK::Vec3(0.5, 0, 0.2), 0.026, t), 0.2 - 0.026, 1e-12);
 }
 
+// The normal damping is Hunt-Crossley's 1.5 c F_hertz until it saturates at max_damping.
+TEST(Contact, NormalDampingIsHuntCrossleyUntilItSaturates) {
+  ContactModel m{2e6, 1.1, 1e9, 0.9, 0.8, 5000, 50};
+  SurfaceContact k;
+  ground_contact(SimTK::Vec3(0, 0, 0.026 - 0.004), 0.026, k);  // 4 mm deep
+  const double K = 4.0 / 3.0 * 2e6 * std::sqrt(0.026), elastic = K * 0.004 * std::sqrt(0.004);
+  TangentState cur, next;
+  const double h = 1.0 / 720, vn = -2.0;  // approaching at 2 m/s
+  const double full = contact_force(k, SimTK::Vec3(0, 0, vn), 0.026, m, cur, h, next)[2];
+  EXPECT_NEAR(full, elastic * (1 - 1.5 * 1.1 * vn), 1e-9 * full);
+  m.max_damping = 100;
+  ASSERT_LT(m.max_damping, 1.5 * 1.1 * elastic);  // it saturates here
+  const double saturated = contact_force(k, SimTK::Vec3(0, 0, vn), 0.026, m, cur, h, next)[2];
+  EXPECT_NEAR(saturated, elastic - 100 * vn, 1e-9 * saturated);
+  EXPECT_LT(saturated, full);
+}
+
 TEST(Contact, SticksBelowTheFrictionLimitAndSlidesAbove) {
-  const ContactModel m{2e6, 0.2, 0.9, 0.8, 5000, 50};
+  const ContactModel m{2e6, 0.2, 200, 0.9, 0.8, 5000, 50};
   SurfaceContact k{};
   ASSERT_TRUE(ground_contact(SimTK::Vec3(0, 0, 0.023), 0.026, k));
   TangentState cur, next;

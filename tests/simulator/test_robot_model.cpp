@@ -50,7 +50,8 @@ TEST(RobotModel, LaikagoLikeHasTheDeclaredFigures) {
   EXPECT_EQ(r.joints.size(), 16u);
   // Thigh 200 mm, calf 275 mm (knee to foot centre), as the paper.
   EXPECT_NEAR(r.joint("LH_knee").origin.p.norm(), 0.200, 1e-12);
-  EXPECT_NEAR(r.joint("LH_foot_spring").origin.p.norm(), 0.275, 1e-12);
+  EXPECT_NEAR(r.joint("LH_ankle").origin.p.norm(), 0.275, 1e-12);
+  EXPECT_EQ(r.joint("LH_ankle").type, JointType::Fixed);  // the foot is rigid on the calf
   // Mirrored hip1 axes, the same hip2 and knee axes on every leg.
   EXPECT_EQ(r.joint("RF_hip1").axis, Eigen::Vector3d(-1, 0, 0));
   EXPECT_EQ(r.joint("LF_hip1").axis, Eigen::Vector3d(1, 0, 0));

@@ -39,6 +39,7 @@ double clearance(const SimTK::Vec3& c, double r, const TerrainGeometry& terrain)
 struct ContactModel {
   double modulus;       // E*, Pa
   double dissipation;   // c, s/m
+  double max_damping;   // N s/m: 1.5 c F_hertz saturates here
   double mu_static, mu_dynamic;
   double kt, ct;        // tangential stiffness N/m, damping N s/m
 };

@@ -34,6 +34,7 @@ struct PlantParams {
   double foot_stiffness, foot_damping;        // foot spring-damper, N/m, N s/m
   double contact_modulus;          // Hertz plane-strain modulus E* (Pa): F = 4/3 E* sqrt(r) d^1.5
   double contact_dissipation;      // Hunt-Crossley c (s/m): F = F_hertz (1 + 1.5 c d_dot)
+  double contact_max_damping;      // N s/m: the normal damping 1.5 c F_hertz saturates here
   double mu_static, mu_dynamic;    // friction coefficients (stick while |F_t| <= mu_s N, slide at mu_d N)
   double tangent_stiffness;        // tangential spring from the touchdown anchor, N/m
   double tangent_damping;          // tangential damper, N s/m
