@@ -23,9 +23,16 @@ controller:
                     # (211 N: 0.04-0.11, below M = 0.08: the learner pulled the gain down)
 reflex:
   enabled: true
-  pitch_gain: 1.53      # /rad; 20 saturated N2 at 0.05 rad: a bang-bang loop that rang and tipped the robot
-  roll_gain: 2.95       # /rad; it breaks the left-right lock (LF 0.5); without it LF stayed at 0.86-0.98
-  pitch_rate_gain: 0    # the derivative term alone (0.5 s/rad) made a standing, motionless robot fall
+  # Weights reasoned from the geometry (docs/locomotion.md, "The attitude reflex"): a stance leg's length changes
+  # 0.13 m per rad of knee, and a knee gain of 3.5 makes d(knee)/d(reflex input) about 3.0 rad; the VRN gate's
+  # small-signal gain is about 1.8. Levelling a roll theta takes +-0.15 theta of leg length (feet 0.3 m apart),
+  # a pitch +-0.22 theta (hips 0.44 m apart); these gains correct half of it (loop gain 0.5).
+  roll_gain: 0.17       # /rad
+  pitch_gain: 0.25      # /rad
+  pitch_rate_gain: 0    # a derivative term rang with the gait's own rocking
   roll_rate_gain: 0
   hip2_weight: 0
   knee_weight: 0.6
+  # N4/N5 leaky integration, 0.33 s: the reflex answers a sustained inclination (a box, a slope), not the trot's
+  # 3 Hz rocking, which the delayed proportional reflex amplified (docs/locomotion.md).
+  output_retention: 0.95

@@ -85,7 +85,7 @@ const ParamTable<JointMap>& joint_map_param_table() {
           {"hip2_offset", &J::hip2_offset, -0.4, -1.5, 1.5, "rad", "hip2 set point at motor neuron output 0"},
           {"hip2_gain", &J::hip2_gain, 1.0, -3.0, 3.0, "rad", "hip2 set point per unit motor neuron output"},
           {"knee_offset", &J::knee_offset, 0.5, -1.0, 3.0, "rad", "knee set point at motor neuron output 0"},
-          {"knee_gain", &J::knee_gain, 1.0, -3.0, 3.0, "rad", "knee set point per unit motor neuron output"},
+          {"knee_gain", &J::knee_gain, 1.0, -6.0, 6.0, "rad", "knee set point per unit motor neuron output"},
           {"knee_floor", &J::knee_floor, -1.0, -1.0, 1.0, "1",
            "knee neuron outputs below this map to the same set point (flat stance); -1 = off"},
           {"reflex_below_floor", &J::reflex_below_floor, 0, 0, 1, "bool",
@@ -116,7 +116,7 @@ const ParamTable<JointMap>& joint_map_param_table() {
         in(h.hip2_offset, -1.5, 1.5, "hip2_offset");
         in(h.hip2_gain, -3.0, 3.0, "hip2_gain");
         in(h.knee_offset, -1.0, 3.0, "knee_offset");
-        in(h.knee_gain, -3.0, 3.0, "knee_gain");
+        in(h.knee_gain, -6.0, 6.0, "knee_gain");
         in(h.knee_floor, -1.0, 1.0, "knee_floor");
       }};
   return table;

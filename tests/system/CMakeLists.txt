@@ -17,3 +17,9 @@ neuroloco_test(test_self_organisation SOURCES test_self_organisation.cpp LIBS ne
 target_compile_definitions(test_self_organisation PRIVATE NEUROLOCO_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                            NEUROLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_self_organisation orchestrator simulator leg_controller body_reflex analyze_run)
+
+# The body under an imposed rhythm (docs/locomotion.md): the imposed trot, shortened, over three seeds.
+neuroloco_test(test_locomotion SOURCES test_locomotion.cpp LIBS neuroloco_analysis)
+target_compile_definitions(test_locomotion PRIVATE NEUROLOCO_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                           NEUROLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_locomotion orchestrator analyze_run)
