@@ -1,0 +1,326 @@
+#!/usr/bin/python3
+"""The tables of docs/locomotion.md: the body under an imposed rhythm, measured against its targets.
+
+Usage (Debian's /usr/bin/python3; the build's orchestrator):
+  tools/locomotion.py OUT_DIR [--seeds 10] [--jobs 2] [--orchestrator build/bin/orchestrator]
+                      [--only gaits,halved,drop,obstacle] [--doc docs/locomotion.md]
+
+Every run is in-process lockstep (value for value the DDS lockstep run: tests/system); a seed N sets seed=N and
+plant.noise.seed=N. It measures:
+  - gaits:    scenarios/trot_imposed.yaml and walk_imposed.yaml, each seed 40 s after the drop (the figures over
+              the last 10 s, summary.json's locomotion section) and again 60 s after the drop (falls);
+  - halved:   the same 40 s runs with the physics step halved (plant.substeps doubled): speed and stride;
+  - drop:     the paper's controller from its in-phase start (scenarios/flat.yaml): a fall, or rearing or
+              rolling past 0.5 rad, in the first 5 s after the drop;
+  - obstacle: the imposed walk onto a box of 50, 92 and 120 mm (scenarios/obstacle_imposed.yaml), with and
+              without the attitude reflexes (reflex.enabled=false), each seed; and the imposed trot onto the 92 mm
+              box, for comparison.
+Writes OUT_DIR/locomotion.md (the tables; with --doc, also between the markers of that file) and OUT_DIR/runs/
+(one run directory per run; a run whose summary.json exists is reused, so a second call only re-tabulates).
+Progress goes to stderr. About 3 minutes on two cores with 10 seeds.
+"""
+import argparse
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+LEGS = ["RF", "RH", "LF", "LH"]
+BEGIN, END = "<!-- tools/locomotion.py: begin -->", "<!-- tools/locomotion.py: end -->"
+
+# The targets (docs/locomotion.md): min speed over the last 10 s, per gait.
+SPEED_TARGET = {"trot": 0.35, "walk": 0.25}
+CLEARANCE_TARGET = 0.060   # m, every foot's median swing clearance
+DUTY_RANGE = (0.45, 0.75)
+HEADING_TARGET = 0.15      # rad over the last 10 s
+HALVING_TOLERANCE = 0.10   # relative change of speed and stride
+HEIGHTS_MM = (50, 92, 120)
+CROSS_TARGET = 8           # of 10 seeds, 92 mm, with the reflexes
+
+
+class Runner:
+    def __init__(self, out, orchestrator, jobs):
+        self.out, self.orch, self.jobs = out, orchestrator, jobs
+        self.done = 0
+        self.total = 0
+
+    def run_all(self, specs):
+        """specs: list of (name, scenario, seed, sets); returns {name: summary dict or None (failed)}."""
+        self.total, self.done = len(specs), 0
+        with ThreadPoolExecutor(self.jobs) as ex:
+            results = list(ex.map(self._run, specs))
+        print(file=sys.stderr)
+        return {s[0]: r for s, r in zip(specs, results)}
+
+    def _run(self, spec):
+        name, scenario, seed, sets = spec
+        d = os.path.join(self.out, "runs", name)
+        summary = os.path.join(d, "summary.json")
+        if not os.path.exists(summary):
+            if os.path.exists(d):
+                subprocess.run(["rm", "-rf", d], check=True)
+            cmd = [self.orch, "run", os.path.join(REPO, scenario), "--mode", "inprocess", "--no-figures",
+                   "--out", d, "--set", f"seed={seed}", "--set", f"plant.noise.seed={seed}"]
+            for s in sets:
+                cmd += ["--set", s]
+            p = subprocess.run(cmd, capture_output=True, text=True)
+            if p.returncode != 0:
+                print(f"\nlocomotion: {name} failed: {p.stderr.strip()[-300:]}", file=sys.stderr)
+        self.done += 1
+        print(f"\rlocomotion: {self.done}/{self.total} runs", end="", file=sys.stderr, flush=True)
+        if not os.path.exists(summary):
+            return None
+        with open(summary) as f:
+            return json.load(f)
+
+
+# ---------------------------------------------------------------- figures of one run
+
+def num(v):
+    return float("nan") if v is None else float(v)
+
+
+def loco(s):
+    return s.get("locomotion", {}) if s else {}
+
+
+def legs(s, key):
+    return [num(loco(s).get(key, {}).get(leg)) for leg in LEGS]
+
+
+def fell(s):
+    return s is None or bool(s.get("stability", {}).get("fell"))
+
+
+def rng(values, f="{:.2f}"):
+    v = [x for x in values if not math.isnan(x)]
+    if not v:
+        return "-"
+    return f"{f.format(min(v))}-{f.format(max(v))}" if len(v) > 1 else f.format(v[0])
+
+
+def med(values):
+    v = [x for x in values if not math.isnan(x)]
+    return statistics.median(v) if v else float("nan")
+
+
+def mark(ok):
+    return "yes" if ok else "**no**"
+
+
+def fmt(v, f="{:.2f}"):
+    return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else f.format(v)
+
+
+# ---------------------------------------------------------------- the measurements
+
+GAITS = [("trot", "scenarios/trot_imposed.yaml"), ("walk", "scenarios/walk_imposed.yaml")]
+
+
+def measure_gaits(runner, seeds, halved):
+    specs = []
+    for g, scn in GAITS:
+        for s in seeds:
+            specs.append((f"{g}_s{s}", scn, s, []))
+            specs.append((f"{g}_60s_s{s}", scn, s, ["duration=64"]))
+            if halved:
+                specs.append((f"{g}_halved_s{s}", scn, s, ["plant.substeps=24"]))
+    res = runner.run_all(specs)
+    rows, detail = [], []
+    for g, _ in GAITS:
+        runs = [res[f"{g}_s{s}"] for s in seeds]
+        long = [res[f"{g}_60s_s{s}"] for s in seeds]
+        speed = [num(loco(r).get("speed_mps")) for r in runs]
+        heading = [abs(num(loco(r).get("heading_change_rad"))) for r in runs]
+        clear = [min(legs(r, "swing_clearance_m")) for r in runs]
+        duty = [d for r in runs for d in legs(r, "duty_factor")]
+        pieces = [max(legs(r, "stance_pieces_per_stride")) for r in runs]
+        cot = [num(loco(r).get("cost_of_transport")) for r in runs if not fell(r)]  # a fallen robot has none
+        falls40 = sum(fell(r) for r in runs)
+        falls60 = sum(fell(r) for r in long)
+        row = {
+            "gait": g, "n": len(seeds), "speed": speed, "heading": heading, "clear": clear, "duty": duty,
+            "pieces": pieces, "cot": cot, "falls40": falls40, "falls60": falls60,
+            "ok_speed": min(speed) >= SPEED_TARGET[g], "ok_clear": min(clear) >= CLEARANCE_TARGET,
+            "ok_duty": DUTY_RANGE[0] <= min(duty) and max(duty) <= DUTY_RANGE[1],
+            "ok_pieces": max(pieces) <= 1.0 + 1e-9, "ok_heading": max(heading) <= HEADING_TARGET,
+            "ok_falls": falls60 == 0 and falls40 == 0,
+        }
+        if halved:
+            h = [res[f"{g}_halved_s{s}"] for s in seeds]
+            sp_h = [num(loco(r).get("speed_mps")) for r in h]
+            st = [med(legs(r, "stride_s")) for r in runs]
+            st_h = [med(legs(r, "stride_s")) for r in h]
+            row["speed_change"] = (med(sp_h) - med(speed)) / med(speed)
+            row["stride_change"] = (med(st_h) - med(st)) / med(st)
+            row["ok_halved"] = (abs(row["speed_change"]) <= HALVING_TOLERANCE and
+                                abs(row["stride_change"]) <= HALVING_TOLERANCE)
+        rows.append(row)
+        for s, r in zip(seeds, runs):
+            detail.append((g, s, r))
+    return rows, detail
+
+
+def measure_drop(runner, seeds):
+    specs = [(f"drop_s{s}", "scenarios/flat.yaml", s, ["duration=12"]) for s in seeds]
+    res = runner.run_all(specs)
+    out = []
+    for s in seeds:
+        r = res[f"drop_s{s}"]
+        st = r.get("stability", {}) if r else {}
+        drop = r.get("analysis", {}).get("drop_s") if r else None
+        ft = st.get("fall_time_s")
+        early = bool(st.get("fell")) and drop is not None and ft is not None and ft - drop <= 5.0
+        out.append({"seed": s, "fell": bool(st.get("fell")), "early": early, "fall_after": (ft - drop) if ft else None,
+                    "cause": st.get("fall_cause"), "roll": num(st.get("max_abs_roll")),
+                    "pitch": num(st.get("max_abs_pitch"))})
+    return out
+
+
+# The box under the imposed walk (the target), and under the imposed trot for comparison (--set cpg_start=trot
+# and the trot's CPG settings of scenarios/trot_imposed.yaml).
+TROT_ON_BOX = ["cpg_start=trot", "controller.MI=0.1461", "controller.beta=0.747", "controller.v=0.1156"]
+BOX_CASES = [("walk", h, rf) for h in HEIGHTS_MM for rf in (True, False)] + [("trot", 92, True), ("trot", 92, False)]
+
+
+def measure_obstacle(runner, seeds):
+    specs = []
+    for g, h, rf in BOX_CASES:
+        for s in seeds:
+            sets = [f"terrain.obstacle.height={h / 1000:.3f}"] + (TROT_ON_BOX if g == "trot" else [])
+            if not rf:
+                sets.append("reflex.enabled=false")
+            specs.append((f"box{h}_{g}_{'reflex' if rf else 'none'}_s{s}", "scenarios/obstacle_imposed.yaml", s, sets))
+    res = runner.run_all(specs)
+    rows = []
+    for g, h, rf in BOX_CASES:
+        runs = [res[f"box{h}_{g}_{'reflex' if rf else 'none'}_s{s}"] for s in seeds]
+        ob = [(r or {}).get("obstacle") or {} for r in runs]
+        crossed = sum(bool(o.get("crossed")) for o in ob)
+        times = [num(o.get("cross_after_drop_s")) for o in ob if o.get("crossed")]
+        xmax = [num(o.get("x_max")) for o in ob]
+        pitch = [max((num(st.get("pitch_max_abs")) for st in o.get("stages", [])), default=float("nan"))
+                 for o in ob]
+        rows.append({"gait": g, "h": h, "reflex": rf, "n": len(seeds), "crossed": crossed, "times": times,
+                     "falls": sum(fell(r) for r in runs), "xmax": xmax, "pitch": pitch,
+                     "around": sum(bool(o.get("went_around")) for o in ob)})
+    return rows
+
+
+# ---------------------------------------------------------------- tables
+
+def gait_table(rows, halved):
+    head = ["gait (10 s window, 40 s after the drop)", "speed m/s", "min clearance mm", "duty", "stance pieces",
+            "abs heading change rad", "cost of transport (runs without a fall)", "falls in 40 s / 60 s"]
+    if halved:
+        head.append("step halved: speed / stride change")
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        cells = [f"{r['gait']} ({r['n']} seeds)",
+                 f"{rng(r['speed'], '{:.3f}')} (>= {SPEED_TARGET[r['gait']]}: {mark(r['ok_speed'])})",
+                 f"{rng([c * 1000 for c in r['clear']], '{:.0f}')} (>= {CLEARANCE_TARGET * 1000:.0f}: "
+                 f"{mark(r['ok_clear'])})",
+                 f"{rng(r['duty'])} ({DUTY_RANGE[0]}-{DUTY_RANGE[1]}: {mark(r['ok_duty'])})",
+                 f"max {fmt(max(r['pieces']), '{:.2f}')} (1: {mark(r['ok_pieces'])})",
+                 f"max {fmt(max(r['heading']), '{:.3f}')} (<= {HEADING_TARGET}: {mark(r['ok_heading'])})",
+                 f"{rng(r['cot'])}",
+                 f"{r['falls40']} / {r['falls60']} ({mark(r['ok_falls'])})"]
+        if halved:
+            cells.append(f"{r['speed_change'] * 100:+.1f}% / {r['stride_change'] * 100:+.1f}% "
+                         f"(<= {HALVING_TOLERANCE * 100:.0f}%: {mark(r['ok_halved'])})")
+        out.append("| " + " | ".join(cells) + " |")
+    return out
+
+
+def detail_table(detail):
+    out = ["| gait | seed | speed m/s | clearance mm RF/RH/LF/LH | duty RF/RH/LF/LH | pieces RF/RH/LF/LH | "
+           "heading rad | lateral drift m | cost of transport | fell |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for g, s, r in detail:
+        lo = loco(r)
+        out.append(f"| {g} | {s} | {fmt(num(lo.get('speed_mps')), '{:.3f}')} | "
+                   f"{'/'.join(fmt(c * 1000, '{:.0f}') for c in legs(r, 'swing_clearance_m'))} | "
+                   f"{'/'.join(fmt(c) for c in legs(r, 'duty_factor'))} | "
+                   f"{'/'.join(fmt(c, '{:.1f}') for c in legs(r, 'stance_pieces_per_stride'))} | "
+                   f"{fmt(num(lo.get('heading_change_rad')), '{:+.3f}')} | "
+                   f"{fmt(num(lo.get('lateral_drift_m')), '{:+.2f}')} | "
+                   f"{'-' if fell(r) else fmt(num(lo.get('cost_of_transport')))} | "
+                   f"{'yes' if fell(r) else 'no'} |")
+    return out
+
+
+def drop_table(rows):
+    early = sum(r["early"] for r in rows)
+    out = [f"The paper's controller from its in-phase start (`scenarios/flat.yaml`, 8 s after the drop): "
+           f"{early} of {len(rows)} seeds fell within 5 s of the drop ({mark(early == 0)}).", "",
+           "| seed | fell (s after the drop, cause) | max abs roll rad | max abs pitch rad |", "|---|---|---|---|"]
+    for r in rows:
+        f = f"yes ({fmt(r['fall_after'], '{:.1f}')} s, {r['cause']})" if r["fell"] else "no"
+        out.append(f"| {r['seed']} | {f} | {fmt(r['roll'])} | {fmt(r['pitch'])} |")
+    return out
+
+
+def obstacle_table(rows):
+    out = ["| imposed gait | box | reflexes | crossed | time after the drop s | falls | went around | furthest x m | "
+           "max abs pitch rad |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        target = ""
+        if r["gait"] == "walk" and r["h"] == 92 and r["reflex"]:
+            target = f" (>= {CROSS_TARGET} of 10: {mark(r['crossed'] >= CROSS_TARGET * r['n'] / 10 and r['falls'] == 0)})"
+        out.append(f"| {r['gait']} | {r['h']} mm | {'on' if r['reflex'] else 'off'} | {r['crossed']} of {r['n']}{target} | "
+                   f"{rng(r['times'], '{:.1f}')} | {r['falls']} | {r['around']} | {rng(r['xmax'])} | "
+                   f"{rng(r['pitch'])} |")
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("out")
+    ap.add_argument("--seeds", type=int, default=10)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--orchestrator", default=os.path.join(REPO, "build", "bin", "orchestrator"))
+    ap.add_argument("--only", default="gaits,halved,drop,obstacle")
+    ap.add_argument("--doc", help="also write the tables between the markers of this markdown file")
+    a = ap.parse_args()
+    if not os.access(a.orchestrator, os.X_OK):
+        sys.exit(f"locomotion: no orchestrator at {a.orchestrator} (build first: bash scripts/build.sh)")
+    only = set(a.only.split(","))
+    unknown = only - {"gaits", "halved", "drop", "obstacle"}
+    if unknown:
+        sys.exit(f"locomotion: --only: unknown part(s) {', '.join(sorted(unknown))}")
+    os.makedirs(a.out, exist_ok=True)
+    runner = Runner(a.out, a.orchestrator, a.jobs)
+    seeds = list(range(1, a.seeds + 1))
+    md = [f"Measured by `tools/locomotion.py OUT --seeds {a.seeds}` (in-process lockstep runs; a seed sets the "
+          "sensor noise and the phase of the cycle at which the imposed gait lands).", ""]
+    if "gaits" in only or "halved" in only:
+        rows, detail = measure_gaits(runner, seeds, "halved" in only)
+        md += ["### Imposed trot and walk", ""] + gait_table(rows, "halved" in only) + ["", "Per seed:", ""]
+        md += detail_table(detail) + [""]
+    if "drop" in only:
+        md += ["### The drop, with the paper's controller", ""] + drop_table(measure_drop(runner, seeds)) + [""]
+    if "obstacle" in only:
+        md += ["### The box (scenarios/obstacle_imposed.yaml)", ""] + obstacle_table(measure_obstacle(runner, seeds)) + [""]
+    text = "\n".join(md)
+    path = os.path.join(a.out, "locomotion.md")
+    with open(path, "w") as f:
+        f.write(text + "\n")
+    print(text)
+    if a.doc:
+        with open(a.doc) as f:
+            doc = f.read()
+        if BEGIN not in doc or END not in doc:
+            sys.exit(f"locomotion: {a.doc} lacks the markers {BEGIN} ... {END}")
+        head, rest = doc.split(BEGIN, 1)
+        _, tail = rest.split(END, 1)
+        with open(a.doc, "w") as f:
+            f.write(head + BEGIN + "\n" + text + "\n" + END + tail)
+        print(f"locomotion: wrote the tables into {a.doc}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
