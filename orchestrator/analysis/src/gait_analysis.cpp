@@ -18,14 +18,6 @@ double wrap_pi(double a) {  // into (-pi, pi]
   return w == -kPi ? kPi : w;
 }
 
-double median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return kNaN;
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
 GammaStats gamma_stats(const std::vector<double>& g, std::size_t from, std::size_t to) {  // [from, to]
   GammaStats s;
   if (g.empty() || from > to) return s;
@@ -90,6 +82,14 @@ int debounce(const std::vector<bool>& raw, double dt, double debounce_s, std::ve
 bool within(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
 
 }  // namespace
+
+double finite_median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
 
 const ParamTable<AnalysisOptions>& analysis_param_table() {
   using O = AnalysisOptions;
@@ -247,7 +247,7 @@ GaitSummary analyze(const Telemetry& tel, const AnalysisOptions& opt) {
   {
     std::vector<double> d;
     for (std::size_t i = 1; i < n; ++i) d.push_back(tel.t[i] - tel.t[i - 1]);
-    out.dt_s = d.empty() ? 0.0 : median(d);
+    out.dt_s = d.empty() ? 0.0 : finite_median(d);
   }
   const double dt = out.dt_s;
   const std::size_t m = i1 - i0 + 1;
@@ -332,9 +332,9 @@ GaitSummary analyze(const Telemetry& tel, const AnalysisOptions& opt) {
     }
     g.strides_in_window = static_cast<int>(periods.size());
     if (!periods.empty()) {
-      g.stride_s = median(periods);
-      g.duty_factor = median(duties);
-      g.swing_clearance_m = median(clearances);
+      g.stride_s = finite_median(periods);
+      g.duty_factor = finite_median(duties);
+      g.swing_clearance_m = finite_median(clearances);
       g.stance_pieces_per_stride = pieces_sum / static_cast<double>(periods.size());
     } else {  // no complete step: the share of the window in stance (1 for a foot that never lifts)
       std::size_t in_stance = 0;

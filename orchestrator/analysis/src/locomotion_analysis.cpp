@@ -1,6 +1,5 @@
 #include "analysis/locomotion_analysis.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -13,14 +12,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kGravity = 9.81;  // m/s^2, as the plant's default
-
-double median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return kNaN;
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
 
 // The change of an angle from a to b along its samples, unwrapped (each tick-to-tick step taken in (-pi, pi]).
 double unwrapped_change(const std::vector<double>& a, std::size_t from, std::size_t to) {
@@ -66,9 +57,9 @@ Locomotion analyze_locomotion(const Telemetry& tel, const GaitSummary& gait, dou
       pieces += s.stance_pieces;
     }
     lg.strides = static_cast<int>(stride.size());
-    lg.stride_s = median(stride);
-    lg.duty_factor = median(duty);
-    lg.swing_clearance_m = median(clearance);
+    lg.stride_s = finite_median(stride);
+    lg.duty_factor = finite_median(duty);
+    lg.swing_clearance_m = finite_median(clearance);
     if (lg.strides > 0) lg.stance_pieces_per_stride = pieces / lg.strides;
     const auto col = tel.extra.find(leg_column(leg, "energy"));
     if (col != tel.extra.end() && col->second.size() == tel.size()) {

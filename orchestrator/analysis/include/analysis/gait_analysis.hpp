@@ -73,6 +73,9 @@ struct AnalysisOptions {
 const ParamTable<AnalysisOptions>& analysis_param_table();
 inline AnalysisOptions default_analysis_options() { return analysis_param_table().defaults(); }
 
+// The median of the finite values of v (NaN when there is none).
+double finite_median(std::vector<double> v);
+
 // ---- circular statistics on phases in cycles ----
 double wrap01(double phase);                      // into [0, 1)
 double circular_distance(double a, double b);     // in [0, 0.5]
