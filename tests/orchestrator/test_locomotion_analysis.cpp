@@ -37,7 +37,7 @@ Telemetry walk(double speed, double yaw_rate, double vy, double power, Synthetic
 TEST(Locomotion, SpeedHeadingDriftAndCostOfTransportOverTheWindow) {
   const Telemetry tel = walk(0.4, 0.01, 0.02, 25.0);
   const GaitSummary g = analyze(tel);
-  const Locomotion lo = analyze_locomotion(tel, g, 10.0, 28.2);
+  const Locomotion lo = analyze_locomotion(tel, g, 10.0, {28.2, 9.81});
   EXPECT_NEAR(lo.end_s - lo.start_s, 10.0, 1e-9);
   EXPECT_NEAR(lo.end_s, 20.0, 1e-9);
   EXPECT_NEAR(lo.speed_mps, 0.4, 1e-9);
@@ -66,7 +66,7 @@ TEST(Locomotion, StepFiguresComeFromTheWindowOnly) {
     return g;
   };
   const Telemetry tel = walk(0.3, 0.0, 0.0, 10.0, r);
-  const Locomotion lo = analyze_locomotion(tel, analyze(tel), 10.0, 28.2);
+  const Locomotion lo = analyze_locomotion(tel, analyze(tel), 10.0, {28.2, 9.81});
   for (const LegLocomotion& l : lo.legs) EXPECT_NEAR(l.swing_clearance_m, 0.07, 0.003);
 }
 
@@ -75,18 +75,23 @@ TEST(Locomotion, NoEnergyOrNoMassGivesNoCostOfTransportAndTheWindowStartsAtTheDr
   SyntheticRun r;
   r.duration_s = 9;
   const Telemetry plain = make_telemetry(r);
-  const Locomotion a = analyze_locomotion(plain, analyze(plain), 10.0, 28.2);
+  const Locomotion a = analyze_locomotion(plain, analyze(plain), 10.0, {28.2, 9.81});
   EXPECT_TRUE(std::isnan(a.energy_j));
   EXPECT_TRUE(std::isnan(a.cost_of_transport));
   EXPECT_NEAR(a.start_s, 4.0, 1e-9);
   const Telemetry tel = walk(0.3, 0.0, 0.0, 10.0, r);
-  const Locomotion b = analyze_locomotion(tel, analyze(tel), 10.0, kNaN);
+  const Locomotion b = analyze_locomotion(tel, analyze(tel), 10.0, RunBody{});
   EXPECT_TRUE(std::isfinite(b.energy_j));
   EXPECT_TRUE(std::isnan(b.cost_of_transport));
+  // On a lighter planet the same work over the same distance is a larger cost of transport.
+  const Locomotion earth = analyze_locomotion(tel, analyze(tel), 10.0, {28.2, 9.81});
+  const Locomotion mars = analyze_locomotion(tel, analyze(tel), 10.0, {28.2, 3.71});
+  EXPECT_NEAR(mars.cost_of_transport, earth.cost_of_transport * 9.81 / 3.71, 1e-9 * mars.cost_of_transport);
 }
 
-// The mass of the robot a scenario names: the sum of its links' inertial masses; NaN when it cannot be read.
-TEST(Locomotion, RobotMassFromTheScenariosUrdf) {
+// The mass of the robot a scenario names, the sum of its links' inertial masses (NaN when it cannot be read), and
+// the scenario's gravity (9.81 when it does not say); the cost of transport divides by their product.
+TEST(Locomotion, RobotMassAndGravityFromTheScenario) {
   const fs::path dir = fs::temp_directory_path() / ("neuroloco_mass_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path urdf = dir / "two.urdf";
@@ -96,11 +101,14 @@ TEST(Locomotion, RobotMassFromTheScenariosUrdf) {
   <joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint>
 </robot>
 )";
-  std::ofstream(dir / "scenario.yaml") << "robot: " << urdf.string() << "\n";
-  EXPECT_NEAR(robot_mass_kg((dir / "scenario.yaml").string()), 3.2, 1e-12);
+  std::ofstream(dir / "scenario.yaml") << "robot: " << urdf.string() << "\nplant: {gravity: 3.71}\n";
+  const RunBody body = read_run_body((dir / "scenario.yaml").string());
+  EXPECT_NEAR(body.mass_kg, 3.2, 1e-12);
+  EXPECT_EQ(body.gravity, 3.71);
   std::ofstream(dir / "missing.yaml") << "robot: " << (dir / "none.urdf").string() << "\n";
-  EXPECT_TRUE(std::isnan(robot_mass_kg((dir / "missing.yaml").string())));
-  EXPECT_TRUE(std::isnan(robot_mass_kg((dir / "absent.yaml").string())));
+  EXPECT_TRUE(std::isnan(read_run_body((dir / "missing.yaml").string()).mass_kg));
+  EXPECT_EQ(read_run_body((dir / "missing.yaml").string()).gravity, 9.81);
+  EXPECT_TRUE(std::isnan(read_run_body((dir / "absent.yaml").string()).mass_kg));
   fs::remove_all(dir);
 }
 

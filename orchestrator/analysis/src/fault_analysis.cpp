@@ -155,7 +155,7 @@ GaitSummary analyze_run_dir(const std::string& dir, const AnalysisOptions& opt) 
   const std::string scenario = (fs::path(dir) / "scenario.yaml").string();
   ObstacleBox box;
   if (read_obstacle_box(scenario, box)) g.obstacle = analyze_obstacle(tel, g, box);
-  g.locomotion = analyze_locomotion(tel, g, opt.locomotion_window_s, robot_mass_kg(scenario));
+  g.locomotion = analyze_locomotion(tel, g, opt.locomotion_window_s, read_run_body(scenario));
   return g;
 }
 

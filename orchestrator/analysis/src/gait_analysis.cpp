@@ -11,13 +11,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
 
-double wrap_pi(double a) {  // into (-pi, pi]
-  double w = std::fmod(a + kPi, kTwoPi);
-  if (w < 0) w += kTwoPi;
-  w -= kPi;
-  return w == -kPi ? kPi : w;
-}
-
 GammaStats gamma_stats(const std::vector<double>& g, std::size_t from, std::size_t to) {  // [from, to]
   GammaStats s;
   if (g.empty() || from > to) return s;
@@ -82,6 +75,13 @@ int debounce(const std::vector<bool>& raw, double dt, double debounce_s, std::ve
 bool within(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
 
 }  // namespace
+
+double wrap_pi(double a) {
+  double w = std::fmod(a + kPi, kTwoPi);
+  if (w < 0) w += kTwoPi;
+  w -= kPi;
+  return w == -kPi ? kPi : w;
+}
 
 double finite_median(std::vector<double> v) {
   v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());

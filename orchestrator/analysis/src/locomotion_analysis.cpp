@@ -10,25 +10,18 @@ namespace neuroloco::analysis {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kGravity = 9.81;  // m/s^2, as the plant's default
-
 // The change of an angle from a to b along its samples, unwrapped (each tick-to-tick step taken in (-pi, pi]).
 double unwrapped_change(const std::vector<double>& a, std::size_t from, std::size_t to) {
   double sum = 0;
-  for (std::size_t i = from + 1; i <= to; ++i) {
-    double d = a[i] - a[i - 1];
-    d -= 2 * kPi * std::round(d / (2 * kPi));
-    sum += d;
-  }
+  for (std::size_t i = from + 1; i <= to; ++i) sum += wrap_pi(a[i] - a[i - 1]);
   return sum;
 }
 
 }  // namespace
 
-Locomotion analyze_locomotion(const Telemetry& tel, const GaitSummary& gait, double window_s, double mass_kg) {
+Locomotion analyze_locomotion(const Telemetry& tel, const GaitSummary& gait, double window_s, const RunBody& body) {
   Locomotion out;
-  out.mass_kg = mass_kg;
+  out.mass_kg = body.mass_kg;
   if (!gait.has_drop || tel.size() == 0) return out;
   std::size_t i1 = tel.size() - 1;
   while (i1 > 0 && !tel.running[i1]) --i1;
@@ -70,28 +63,32 @@ Locomotion analyze_locomotion(const Telemetry& tel, const GaitSummary& gait, dou
     }
   }
   if (have_energy) out.energy_j = energy;
-  if (have_energy && std::isfinite(mass_kg) && mass_kg > 0 && out.displacement_m > 0)
-    out.cost_of_transport = energy / (mass_kg * kGravity * out.displacement_m);
+  const double weight = body.mass_kg * body.gravity;
+  if (have_energy && std::isfinite(weight) && weight > 0 && out.displacement_m > 0)
+    out.cost_of_transport = energy / (weight * out.displacement_m);
   return out;
 }
 
-double robot_mass_kg(const std::string& scenario_yaml) {
+RunBody read_run_body(const std::string& scenario_yaml) {
   namespace fs = std::filesystem;
-  if (!fs::is_regular_file(scenario_yaml)) return kNaN;
+  RunBody body;
+  if (!fs::is_regular_file(scenario_yaml)) return body;
   try {
     const YAML::Node root = YAML::LoadFile(scenario_yaml);
-    if (!root.IsMap() || !root["robot"]) return kNaN;
+    if (!root.IsMap()) return body;
+    if (root["plant"] && root["plant"]["gravity"]) body.gravity = root["plant"]["gravity"].as<double>();
+    if (!root["robot"]) return body;
     const std::string urdf = root["robot"].as<std::string>();
-    if (!fs::is_regular_file(urdf)) return kNaN;
+    if (!fs::is_regular_file(urdf)) return body;
     const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(urdf);
-    if (!model) return kNaN;
+    if (!model) return body;
     double m = 0;
     for (const auto& [name, link] : model->links_)
       if (link && link->inertial) m += link->inertial->mass;
-    return m > 0 ? m : kNaN;
+    if (m > 0) body.mass_kg = m;
   } catch (const YAML::Exception&) {
-    return kNaN;
   }
+  return body;
 }
 
 }  // namespace neuroloco::analysis

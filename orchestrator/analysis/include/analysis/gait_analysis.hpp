@@ -73,6 +73,9 @@ struct AnalysisOptions {
 const ParamTable<AnalysisOptions>& analysis_param_table();
 inline AnalysisOptions default_analysis_options() { return analysis_param_table().defaults(); }
 
+// An angle wrapped into (-pi, pi] (rad).
+double wrap_pi(double a);
+
 // The median of the finite values of v (NaN when there is none).
 double finite_median(std::vector<double> v);
 

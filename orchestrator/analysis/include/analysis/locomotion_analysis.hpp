@@ -6,7 +6,8 @@
 //   lateral drift:  y_end - y_a (m);
 //   cost of transport: the servos' work in the window, the sum over the legs of the change of L_energy (each
 //                   the integral of |tau omega| over the physics steps), over m g times the trunk's horizontal
-//                   displacement in the window (the lab's definition); m is the robot's mass from its URDF.
+//                   displacement in the window (the lab's definition); m is the robot's mass from its URDF, g
+//                   the run's plant.gravity.
 //   per leg, over the strides wholly inside the window (gait_analysis.hpp's strides): median stride, median duty
 //                   factor, median swing clearance, mean stance pieces per stride.
 // The window starts no earlier than the drop; NaN where a figure cannot be had (no stride, no energy column, no
@@ -20,11 +21,16 @@
 
 namespace neuroloco::analysis {
 
-// `mass_kg` may be NaN (cost of transport then NaN too).
-Locomotion analyze_locomotion(const Telemetry& tel, const GaitSummary& gait, double window_s, double mass_kg);
+// What the cost of transport needs of a run: the robot's mass (NaN when unknown: no cost of transport) and gravity.
+struct RunBody {
+  double mass_kg = kNaN;
+  double gravity = 9.81;  // m/s^2, the plant's default when the scenario does not say
+};
 
-// The total mass (kg) of the robot a run directory's scenario.yaml names (its `robot` URDF, every link's
-// inertial mass); NaN when the file, the key or the URDF is missing or unreadable.
-double robot_mass_kg(const std::string& scenario_yaml);
+Locomotion analyze_locomotion(const Telemetry& tel, const GaitSummary& gait, double window_s, const RunBody& body);
+
+// From a run directory's scenario.yaml: the total mass of the robot its `robot` URDF describes (every link's
+// inertial mass; NaN when the file, the key or the URDF is missing or unreadable) and its plant.gravity.
+RunBody read_run_body(const std::string& scenario_yaml);
 
 }  // namespace neuroloco::analysis
