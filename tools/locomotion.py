@@ -270,8 +270,10 @@ def obstacle_table(rows):
     for r in rows:
         target = ""
         if r["gait"] == "walk" and r["h"] == 92 and r["reflex"]:
-            target = f" (>= {CROSS_TARGET} of 10: {mark(r['crossed'] >= CROSS_TARGET * r['n'] / 10 and r['falls'] == 0)})"
-        out.append(f"| {r['gait']} | {r['h']} mm | {'on' if r['reflex'] else 'off'} | {r['crossed']} of {r['n']}{target} | "
+            ok = r["crossed"] >= CROSS_TARGET * r["n"] / 10 and r["falls"] == 0
+            target = f" (>= {CROSS_TARGET} of 10: {mark(ok)})"
+        out.append(f"| {r['gait']} | {r['h']} mm | {'on' if r['reflex'] else 'off'} | "
+                   f"{r['crossed']} of {r['n']}{target} | "
                    f"{rng(r['times'], '{:.1f}')} | {r['falls']} | {r['around']} | {rng(r['xmax'])} | "
                    f"{rng(r['pitch'])} |")
     return out
@@ -304,7 +306,8 @@ def main():
     if "drop" in only:
         md += ["### The drop, with the paper's controller", ""] + drop_table(measure_drop(runner, seeds)) + [""]
     if "obstacle" in only:
-        md += ["### The box (scenarios/obstacle_imposed.yaml)", ""] + obstacle_table(measure_obstacle(runner, seeds)) + [""]
+        md += ["### The box (scenarios/obstacle_imposed.yaml)", ""]
+        md += obstacle_table(measure_obstacle(runner, seeds)) + [""]
     text = "\n".join(md)
     path = os.path.join(a.out, "locomotion.md")
     with open(path, "w") as f:

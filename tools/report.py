@@ -32,6 +32,7 @@ matplotlib.use("Agg")
 import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import yaml  # noqa: E402
 
 LEGS = ["RF", "RH", "LF", "LH"]
 PHASE_LEGS = ["RH", "LF", "LH"]
@@ -309,11 +310,12 @@ def scenario_robot(run_dir):
     p = os.path.join(run_dir, "scenario.yaml")
     if not os.path.exists(p):
         return None
-    with open(p) as f:
-        for line in f:
-            if line.startswith("robot:"):
-                return line.split(":", 1)[1].split("#")[0].strip().strip("\"'") or None
-    return None
+    try:
+        with open(p) as f:
+            doc = yaml.safe_load(f)
+    except yaml.YAMLError:
+        return None
+    return doc.get("robot") if isinstance(doc, dict) else None
 
 
 def origin_z(e):

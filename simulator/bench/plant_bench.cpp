@@ -235,7 +235,8 @@ void report_accuracy(const Options& o) {
 
 // The scripted Cartesian gait (--mode gait): per leg, phase u = frac(f t + lag); stance (u < duty) moves the foot
 // from x0 + stroke/2 to x0 - stroke/2 at the stance height, swing brings it back with a raised-cosine x and a
-// sine-squared lift (zero vertical speed at lift-off and touchdown). Inverse kinematics of the leg's sagittal plane (thigh L1, calf L2 from the URDF), knee flexed.
+// sine-squared lift (zero vertical speed at lift-off and touchdown). Inverse kinematics of the leg's sagittal
+// plane (thigh L1, calf L2 from the URDF), knee flexed.
 void report_gait(const Options& o) {
   constexpr double kPi = 3.14159265358979323846;
   static const std::array<std::pair<const char*, std::array<double, kLegs>>, 3> kLags{
@@ -288,7 +289,8 @@ void report_gait(const Options& o) {
       dy -= 2 * kPi * std::round(dy / (2 * kPi));
       yaw += dy;
       yaw_prev = s.body.yaw;
-      if (fall_t < 0 && (std::abs(s.body.roll) > 0.5 || std::abs(s.body.pitch) > 0.5 || s.body.z < 0.1)) fall_t = s.t;
+      const bool down = std::abs(s.body.roll) > 0.5 || std::abs(s.body.pitch) > 0.5 || s.body.z < 0.1;
+      if (fall_t < 0 && down) fall_t = s.t;
       if (k == ticks - 600) xa = s.body.x, ya = s.body.y, yaw_a = yaw;
       if (k > ticks - 600)
         for (std::size_t l = 0; l < kLegs; ++l) {
@@ -300,7 +302,8 @@ void report_gait(const Options& o) {
                 "last 10 s; %s; mean swing clearance (mm)",
                 shift, (s.body.x - xa) / 10.0, s.body.y - ya, yaw - yaw_a,
                 fall_t < 0 ? "no fall" : ("FELL at " + std::to_string(fall_t) + " s").c_str());
-    for (std::size_t l = 0; l < kLegs; ++l) std::printf(" %s %.0f", kLegNames[l], swings[l] ? 1e3 * sum_peak[l] / swings[l] : 0.0);
+    for (std::size_t l = 0; l < kLegs; ++l)
+      std::printf(" %s %.0f", kLegNames[l], swings[l] ? 1e3 * sum_peak[l] / swings[l] : 0.0);
     std::printf("\n");
   }
 }

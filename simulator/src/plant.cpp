@@ -37,7 +37,8 @@ const ParamTable<PlantParams>& plant_param_table() {
           {"stop.damping", &P::stop_damping, 2, 0, 100, "N m s/rad", "joint end-stop damping (only beyond the range)"},
           {"stop.linear_stiffness", &P::stop_linear_stiffness, 40000, 0, 1e7, "N/m",
            "prismatic (foot spring) end-stop stiffness beyond the URDF travel"},
-          {"foot.stiffness", &P::foot_stiffness, 20000, 1000, 1e6, "N/m", "foot spring stiffness, for a URDF with a prismatic <leg>_foot_spring"},
+          {"foot.stiffness", &P::foot_stiffness, 20000, 1000, 1e6, "N/m",
+           "foot spring stiffness, for a URDF with a prismatic <leg>_foot_spring"},
           {"foot.damping", &P::foot_damping, 30, 0, 1000, "N s/m", "foot spring damping"},
           {"contact.modulus", &P::contact_modulus, 2e6, 1e4, 1e9, "Pa",
            "Hertz plane-strain modulus E* of foot and trunk contact"},
@@ -367,7 +368,8 @@ Plant::Plant(const std::string& urdf_path, const PlantParams& params, const Terr
   // stably while max_damping * h stays below the lightest such body's mass (a limp leg's foot slammed into the
   // ground blew up above it). Refuse what is known to blow up, as for the servos' kd.
   double lightest = 1e300;
-  for (const auto& sp : f.spheres) lightest = std::min(lightest, sm.matter.getMobilizedBody(sp.body).getBodyMass(m.state));
+  for (const auto& sp : f.spheres)
+    lightest = std::min(lightest, sm.matter.getMobilizedBody(sp.body).getBodyMass(m.state));
   if (params.contact_max_damping * m.h > lightest)
     throw std::invalid_argument("plant: contact max_damping " + format_number(params.contact_max_damping) +
                                 " N s/m with a physics step of " + format_number(m.h) + " s exceeds m/h = " +
