@@ -37,6 +37,7 @@ find_package(fastrtps REQUIRED)
 
 add_subdirectory(idl)
 add_subdirectory(common)
+add_subdirectory(scenario)
 add_subdirectory(leg_controller)
 add_subdirectory(body_reflex)
 add_subdirectory(simulator)

@@ -1,6 +1,5 @@
 # One leg's neural circuit and its learner (no DDS): the library the leg_controller process runs.
 add_library(neuroloco_leg
-  src/controller_params.cpp
   src/cpg.cpp
   src/pcpg.cpp
   src/psn.cpp
@@ -11,7 +10,7 @@ add_library(neuroloco_leg
   src/leg_config.cpp
 )
 target_include_directories(neuroloco_leg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(neuroloco_leg PUBLIC neuroloco_common PRIVATE neuroloco_warnings)
+target_link_libraries(neuroloco_leg PUBLIC neuroloco_scenario PRIVATE neuroloco_warnings)
 
 find_package(CLI11 REQUIRED)
 add_executable(leg_open_loop open_loop_main.cpp)

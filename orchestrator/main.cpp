@@ -26,7 +26,7 @@
 #include "orchestrator/dds_run.hpp"
 #include "orchestrator/run_dir.hpp"
 #include "run/inprocess.hpp"
-#include "run/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace fs = std::filesystem;
 using namespace neuroloco;

@@ -18,10 +18,10 @@
 #include "common/legs.hpp"
 #include "common/process.hpp"
 #include "common/stats.hpp"
-#include "run/scenario.hpp"
-#include "run/telemetry.hpp"
-#include "run/telemetry_msg.hpp"
-#include "simulator/plant.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/telemetry.hpp"
+#include "scenario/telemetry_msg.hpp"
+#include "simulator/tick_loop.hpp"
 
 namespace neuroloco {
 namespace {

@@ -73,12 +73,6 @@ double imposed_start_phase(std::uint64_t seed) {
   return std::uniform_real_distribution<double>(0.0, 1.0)(rng);
 }
 
-void check_cpg_start(const ControllerParams& p, const std::string& cpg_start) {
-  if (p.mode == "imposed" && (cpg_start == "in_phase" || cpg_start == "random"))
-    throw ParamError("controller.mode = imposed needs cpg_start to name the gait it imposes (trot, pace, bound, "
-                     "ds_walk or ls_walk), not '" + cpg_start + "'");
-}
-
 LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::string& source) {
   YAML::Node root;
   try {

@@ -19,7 +19,7 @@
 #include "common/legs.hpp"
 #include "common/process.hpp"
 #include "orchestrator/children.hpp"
-#include "run/telemetry_msg.hpp"
+#include "scenario/telemetry_msg.hpp"
 
 namespace neuroloco {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "leg_controller/controller_params.hpp"
+#include "scenario/controller_params.hpp"
 #include "leg_controller/cpg.hpp"
 #include "leg_controller/leg_config.hpp"
 #include "signal_tools.hpp"

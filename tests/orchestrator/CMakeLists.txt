@@ -25,5 +25,5 @@ if(_no_mpl EQUAL 0)
 endif()
 
 # The scenario's faults list and base key.
-neuroloco_test(test_scenario SOURCES test_scenario_faults.cpp LIBS neuroloco_run)
+neuroloco_test(test_scenario SOURCES test_scenario_faults.cpp LIBS neuroloco_scenario)
 target_compile_definitions(test_scenario PRIVATE NEUROLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <string>
 
-#include "run/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace fs = std::filesystem;
 using namespace neuroloco;

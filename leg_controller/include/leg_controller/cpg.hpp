@@ -2,7 +2,7 @@
 // ground-force feedback (paper Eq. 1, after Owaki et al.'s phase modulation).
 #pragma once
 
-#include "leg_controller/controller_params.hpp"
+#include "scenario/controller_params.hpp"
 
 namespace neuroloco {
 

@@ -3,7 +3,7 @@
 // the expected ground force.
 #pragma once
 
-#include "leg_controller/controller_params.hpp"
+#include "scenario/controller_params.hpp"
 
 namespace neuroloco {
 

@@ -1,7 +1,7 @@
 // The forward model (paper Eq. 4): the ground force a leg expects from its own knee command.
 #pragma once
 
-#include "leg_controller/controller_params.hpp"
+#include "scenario/controller_params.hpp"
 
 namespace neuroloco {
 

@@ -7,7 +7,7 @@
 #include <cstdint>
 
 #include "common/vrn.hpp"
-#include "leg_controller/controller_params.hpp"
+#include "scenario/controller_params.hpp"
 #include "leg_controller/cpg.hpp"
 #include "leg_controller/dual_rate_learner.hpp"
 #include "leg_controller/forward_model.hpp"

@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "common/legs.hpp"
-#include "leg_controller/controller_params.hpp"
+#include "scenario/controller_params.hpp"
 
 namespace neuroloco {
 
@@ -34,9 +34,6 @@ std::array<double, kLegCount> start_pattern_lags(const std::string& pattern);
 // Where in the cycle an imposed gait starts (cycles, in [0, 1)), drawn from `seed`: every leg adds it to its own
 // lag, so the pattern is kept and seeds differ in the phase at which the robot lands.
 double imposed_start_phase(std::uint64_t seed);
-
-// Refuses a CPG start the controller's mode cannot use: the imposed mode needs cpg_start to name a gait.
-void check_cpg_start(const ControllerParams& p, const std::string& cpg_start);
 
 // Throws ParamError naming `source` on a bad section. Reads `controller`, `joint_map`, `timing`, `cpg_start`
 // (in_phase | random | trot | pace | bound | ds_walk | ls_walk) and `seed`.

@@ -3,7 +3,7 @@
 
 #include <array>
 
-#include "leg_controller/controller_params.hpp"
+#include "scenario/controller_params.hpp"
 
 namespace neuroloco {
 

@@ -1,7 +1,7 @@
 // Post-processing of the CPG (PCPG, paper Eq. 2): turns each CPG output into a linear ramp.
 #pragma once
 
-#include "leg_controller/controller_params.hpp"
+#include "scenario/controller_params.hpp"
 
 namespace neuroloco {
 

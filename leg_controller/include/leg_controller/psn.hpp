@@ -4,7 +4,7 @@
 
 #include <array>
 
-#include "leg_controller/controller_params.hpp"
+#include "scenario/controller_params.hpp"
 
 namespace neuroloco {
 

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "run/inprocess.hpp"
-#include "run/scenario.hpp"
-#include "run/telemetry.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/telemetry.hpp"
 
 namespace neuroloco {
 

@@ -7,6 +7,7 @@
 #include "body_reflex/attitude_reflex.hpp"
 #include "leg_controller/leg_circuit.hpp"
 #include "leg_controller/leg_config.hpp"
+#include "simulator/tick_loop.hpp"
 
 namespace neuroloco {
 

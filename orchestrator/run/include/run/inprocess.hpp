@@ -6,8 +6,8 @@
 #include <functional>
 #include <string>
 
-#include "run/scenario.hpp"
-#include "run/telemetry.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/telemetry.hpp"
 
 namespace neuroloco {
 

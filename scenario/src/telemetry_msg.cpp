@@ -1,4 +1,4 @@
-#include "run/telemetry_msg.hpp"
+#include "scenario/telemetry_msg.hpp"
 
 namespace neuroloco {
 

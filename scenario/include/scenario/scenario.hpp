@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "body_reflex/attitude_reflex.hpp"
 #include "common/params.hpp"
 #include "common/run_params.hpp"
-#include "leg_controller/controller_params.hpp"
-#include "simulator/plant.hpp"
+#include "scenario/controller_params.hpp"
+#include "scenario/plant_params.hpp"
+#include "scenario/reflex_params.hpp"
 
 namespace neuroloco {
 

@@ -11,7 +11,6 @@
 #include <utility>
 
 #include "common/legs.hpp"
-#include "simulator/plant.hpp"
 
 namespace neuroloco {
 
@@ -45,10 +44,6 @@ struct TelemetryRecord {
   std::array<LegRecord, kLegCount> legs{};
   double loop_us = 0;
 };
-
-// The record of tick n from the plant's sensors of tick n and the legs' reports for it.
-TelemetryRecord make_record(long tick, const sim::PlantSensors& s, const std::array<bool, kLegCount>& alive,
-                            const std::array<LegReport, kLegCount>& reports, double loop_us);
 
 std::string telemetry_header();  // the header row (no newline)
 // Appends one CSV row (with its newline) to `out`.

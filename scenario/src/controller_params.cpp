@@ -1,4 +1,4 @@
-#include "leg_controller/controller_params.hpp"
+#include "scenario/controller_params.hpp"
 
 namespace neuroloco {
 
@@ -136,5 +136,12 @@ JointMap joint_map_for_leg(const JointMap& m, int leg) {
   r.hind_knee_shift = r.hind_knee_gain_delta = r.hind_knee_floor_delta = 0;
   return r;
 }
+
+void check_cpg_start(const ControllerParams& p, const std::string& cpg_start) {
+  if (p.mode == "imposed" && (cpg_start == "in_phase" || cpg_start == "random"))
+    throw ParamError("controller.mode = imposed needs cpg_start to name the gait it imposes (trot, pace, bound, "
+                     "ds_walk or ls_walk), not '" + cpg_start + "'");
+}
+
 
 }  // namespace neuroloco

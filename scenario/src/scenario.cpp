@@ -1,4 +1,4 @@
-#include "run/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "leg_controller/leg_config.hpp"
+#include "scenario/controller_params.hpp"
 
 namespace neuroloco {
 

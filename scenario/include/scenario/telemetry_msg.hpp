@@ -2,7 +2,7 @@
 #pragma once
 
 #include "neuroloco.h"
-#include "run/telemetry.hpp"
+#include "scenario/telemetry.hpp"
 
 namespace neuroloco {
 

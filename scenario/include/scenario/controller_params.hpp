@@ -77,4 +77,7 @@ JointMap joint_map_for_leg(const JointMap& m, int leg);
 const ParamTable<ControllerParams>& controller_param_table();  // section "controller"
 const ParamTable<JointMap>& joint_map_param_table();           // section "joint_map"
 
+// Refuses a CPG start the controller's mode cannot use: the imposed mode needs cpg_start to name a gait.
+void check_cpg_start(const ControllerParams& p, const std::string& cpg_start);
+
 }  // namespace neuroloco
