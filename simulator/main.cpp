@@ -1,13 +1,11 @@
-// simulator: the plant as a DDS process. Each control tick it publishes every leg's sensors on
-// leg/<L>/sensor and the body state on body/state, collects the legs' commands from leg/<L>/command, and
-// integrates one control period. lockstep: it waits for the command of tick n from every live leg;
-// realtime: it is paced by the wall clock and uses the newest command it has, counting late ones.
-// Legs whose liveliness lapses are lost (the scenario's lost_leg_policy applies) and rejoin when they
-// return. Each tick's telemetry row goes to the recorder on run/telemetry.
+// simulator: the plant as a DDS process. It drives the run's tick loop (simulator/tick_loop.hpp) over DDS:
+// each control tick it publishes every leg's sensors on leg/<L>/sensor and the body state on body/state,
+// collects the legs' commands from leg/<L>/command, and integrates one control period; lockstep waits for the
+// command of tick n from every live leg, realtime is paced by the wall clock. A leg is alive while its command
+// writer's liveliness holds. Each tick's telemetry row goes to the recorder on run/telemetry.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -31,15 +29,9 @@ using Clock = std::chrono::steady_clock;
 
 // Processes whose RUNNING status the simulator waits for before tick 0.
 const std::vector<std::string> kPeers{"leg_RF", "leg_RH", "leg_LF", "leg_LH", "body_reflex"};
-// Lockstep: how long a live leg may leave a tick unanswered before it is sent that tick's sensors again.
-constexpr auto kResendAfter = std::chrono::milliseconds(50);
-// Lockstep: how long a tick is held for a scheduled fault to take effect (the process seen lost, or back).
-// (Less than the orchestrator's 30 s stall watchdog, so that a fault that does not happen is reported as such.)
-constexpr auto kFaultWait = std::chrono::seconds(10);
-// Lockstep: how long a tick is held when every leg was lost at once, for one to come back.
-constexpr auto kAllLostWait = std::chrono::seconds(2);
 
-class SimulatorProcess {
+// The process: the run's control and status, and the tick loop's transport over DDS.
+class SimulatorProcess : public TickTransport {
  public:
   explicit SimulatorProcess(int domain)
       : node_("simulator", domain),
@@ -147,118 +139,55 @@ class SimulatorProcess {
       return 1;
     }
     const bool lockstep = s.run.timing == "lockstep";
-    const bool limp = s.run.lost_leg_policy == "limp";
-    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s.control_period()));
-
-    std::array<bool, kLegCount> alive{};
-    for (std::size_t i = 0; i < kLegCount; ++i) alive[i] = dds::alive_writers(command_[i]) > 0;
-    reflex_alive_ = dds::alive_writers(reflex_live_) > 0;
-    faults_ = s.faults;
-    kills_done_ = 0;
     reflex_tick_ = -1;
-    restarted_.assign(faults_.size(), false);
-    std::array<sim::LegSetPoint, kLegCount> set{};
-    std::array<LegReport, kLegCount> reports{};
-    sim::PlantSensors sensors = plant->sensors();
-    for (std::size_t i = 0; i < kLegCount; ++i)
-      for (std::size_t j = 0; j < 3; ++j) set[i].q[j] = sensors.legs[i].q[j];  // hold the initial pose
-    long late = 0, missed = 0, resends = 0;
-    const auto some_leg_alive = [&] { return std::any_of(alive.begin(), alive.end(), [](bool a) { return a; }); };
-    bool any_alive = true;  // some leg was alive at the previous tick
-    std::vector<double> jitter_us;  // realtime: each tick's start after its due time
-    bool dropped = false;
-    const long ticks = s.ticks();
-    const auto t_start = Clock::now();
-    auto next_tick = t_start;
-
-    for (long n = 0; n < ticks && !stop_requested(); ++n) {
-      const auto tick = static_cast<std::uint32_t>(n);
-      if (!sensors.held && !dropped) {
-        dropped = true;
-        event(sensors.t, "drop", "the trunk is released");
-      }
-      run_faults(sensors.t, n, lockstep, alive, *plant, limp);
-      // Lockstep with every leg lost at once (the whole machine stalled past the lease): without a leg to wait
-      // for, the ticks would race ahead of the legs, which could then never answer a current tick and rejoin.
-      // Hold the tick until one is back (at most kAllLostWait, then go on and say so).
-      if (lockstep && any_alive) {
-        update_liveliness(sensors.t, alive, *plant, limp);
-        const auto deadline = Clock::now() + kAllLostWait;
-        while (!some_leg_alive() && Clock::now() < deadline && !stop_requested()) {
-          std::this_thread::sleep_for(1ms);
-          update_liveliness(sensors.t, alive, *plant, limp);
-        }
-        if (!some_leg_alive())
-          event(sensors.t, "all_legs_lost", "no leg came back within 2 s; the ticks go on without the legs");
-      }
-      any_alive = some_leg_alive();
-      const auto t_pub = Clock::now();  // the round trip includes the fan-out
-      publish_sensors(sensors, tick);
-      latency_.fill(LegLatency{});
-
-      // Collect the commands of tick n. In lockstep a live leg that has not answered within kResendAfter is sent
-      // its sensors again (a leg that has just joined, or a sample lost); it answers a repeat without stepping.
-      std::array<bool, kLegCount> got{};
-      std::array<Clock::time_point, kLegCount> sent;
-      sent.fill(t_pub);
-      auto t_all = t_pub;
-      const auto deadline = lockstep ? Clock::time_point::max() : next_tick + period;
-      while (true) {
-        take_commands(tick, got, set, reports);
-        update_liveliness(sensors.t, alive, *plant, limp);
-        if (lockstep)
-          for (std::size_t i = 0; i < kLegCount; ++i)
-            if (alive[i] && !got[i] && Clock::now() - sent[i] > kResendAfter) {
-              sensor_[i]->write(&last_sensor_[i]);
-              // The body state too: a leg may be waiting for a reflex that a restarted body reflex never saw.
-              body_->write(&last_body_);
-              sent[i] = Clock::now();
-              ++resends;
-            }
-        bool all = true;
-        for (std::size_t i = 0; i < kLegCount; ++i) all = all && (got[i] || !alive[i]);
-        if (all) {
-          t_all = Clock::now();
-          break;
-        }
-        if (Clock::now() >= deadline || stop_requested()) {
-          t_all = Clock::now();
-          break;
-        }
-        auto wait = std::chrono::milliseconds(20);
-        if (!lockstep)
-          wait = std::min(wait, std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()) + 1ms);
-        dds::wait_for_data(commands_ws_, wait);
-      }
-      for (std::size_t i = 0; i < kLegCount; ++i)
-        if (alive[i] && !got[i]) ++late;  // realtime: the newest command it has is used instead
-
-      const double loop_us = std::chrono::duration<double, std::micro>(t_all - t_pub).count();
-      TelemetryRecord rec = make_record(n, sensors, alive, reports, loop_us);
-      for (std::size_t i = 0; i < kLegCount; ++i) rec.legs[i].latency = latency_[i];
+    reflex_missed_ = 0;
+    TickPolicy policy;
+    policy.lockstep = lockstep;
+    TickSinks sinks;
+    sinks.row = [&](const TelemetryRecord& rec) {
       msg::TelemetryRow row = to_msg(rec, run_);
       telemetry_->write(&row);
-      sensors = plant->step(set);
-      if (!lockstep) {
-        next_tick += period;
-        if (Clock::now() > next_tick) ++missed;  // this tick ran into the next one's period
-        std::this_thread::sleep_until(next_tick);
-        // Jitter: how far the next tick starts from its due time (the wake-up's lateness, or an overrun's).
-        jitter_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - next_tick).count());
-      }
-    }
-    if (stop_requested()) return 0;  // interrupted: the caller reports STOPPED, not FINISHED
-    const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
+    };
+    sinks.event = [&](double t, const std::string& kind, const std::string& detail) { event(t, kind, detail); };
+    sinks.stop = [] { return stop_requested(); };
+    const TickStats st = run_ticks(s, *plant, *this, policy, sinks);
+    if (st.interrupted) return 0;  // the caller reports STOPPED, not FINISHED
     std::ostringstream detail;
-    detail << "wall_s: " << wall << "\nlate_commands: " << late << "\noverruns: " << missed
-           << "\nsensor_resends: " << resends << "\nreflex_missed: " << reflex_missed_ << "\n";
-    if (!jitter_us.empty())
-      detail << "tick_jitter_us_p50: " << percentile(jitter_us, 50)
-             << "\ntick_jitter_us_p99: " << percentile(jitter_us, 99)
-             << "\ntick_jitter_us_max: " << percentile(jitter_us, 100) << "\n";
+    detail << "wall_s: " << st.wall_s << "\nlate_commands: " << st.late << "\noverruns: " << st.overruns
+           << "\nsensor_resends: " << st.resends << "\nreflex_missed: " << reflex_missed_ << "\n";
+    if (!st.jitter_us.empty())
+      detail << "tick_jitter_us_p50: " << percentile(st.jitter_us, 50)
+             << "\ntick_jitter_us_p99: " << percentile(st.jitter_us, 99)
+             << "\ntick_jitter_us_max: " << percentile(st.jitter_us, 100) << "\n";
     status_.publish(msg::STATUS_FINISHED, run_, detail.str());
     return 0;
   }
+
+  // TickTransport over DDS.
+  void send(std::uint32_t tick, const sim::PlantSensors& s) override {
+    publish_sensors(s, tick);
+    latency_.fill(LegLatency{});
+  }
+  void take(std::uint32_t tick, std::array<bool, kLegCount>& got, std::array<sim::LegSetPoint, kLegCount>& set,
+            std::array<LegReport, kLegCount>& reports) override {
+    take_commands(tick, got, set, reports);
+  }
+  void wait_for_commands(std::chrono::milliseconds timeout) override { dds::wait_for_data(commands_ws_, timeout); }
+  void resend(std::size_t leg) override {
+    sensor_[leg]->write(&last_sensor_[leg]);
+    // The body state too: a leg may be waiting for a reflex that a restarted body reflex never saw.
+    body_->write(&last_body_);
+  }
+  bool leg_alive(std::size_t leg) override { return dds::alive_writers(command_[leg]) > 0; }
+  bool reflex_alive() override { return dds::alive_writers(reflex_live_) > 0; }
+  bool reflex_answered(long tick) override {
+    msg::ReflexCommand r;
+    while (dds::take_one(reflex_live_, r))
+      if (r.run() == run_) reflex_tick_ = std::max<long>(reflex_tick_, static_cast<long>(r.tick()));
+    return reflex_tick_ >= tick;
+  }
+  void pause() override { std::this_thread::sleep_for(1ms); }
+  LegLatency latency(std::size_t leg) const override { return latency_[leg]; }
 
   // The legs' sensors first (they are on the tick's critical path), then the body state for the reflex, whose
   // answer is only needed at the next tick.
@@ -319,69 +248,6 @@ class SimulatorProcess {
     }
   }
 
-  void update_liveliness(double t, std::array<bool, kLegCount>& alive, sim::Plant& plant, bool limp) {
-    for (std::size_t i = 0; i < kLegCount; ++i) {
-      const bool now = dds::alive_writers(command_[i]) > 0;
-      if (now == alive[i]) continue;
-      alive[i] = now;
-      event(t, now ? "leg_rejoined" : "leg_lost", leg_name(static_cast<int>(i)));
-      if (limp) plant.set_leg_enabled(static_cast<int>(i), now);
-    }
-    const bool reflex = dds::alive_writers(reflex_live_) > 0;
-    if (reflex != reflex_alive_) {
-      reflex_alive_ = reflex;
-      event(t, reflex ? "reflex_rejoined" : "reflex_lost", "body_reflex");
-    }
-  }
-
-  // The scenario's faults due at time t (the orchestrator, or docker/fault.sh, acts on the events). In lockstep
-  // the tick is held until the fault has taken effect, so that the kill and the rejoin fall on the same ticks in
-  // every run; in realtime the run goes on.
-  void run_faults(double t, long tick, bool lockstep, std::array<bool, kLegCount>& alive, sim::Plant& plant,
-                  bool limp) {
-    // Each condition below also keeps the liveliness (and its events) up to date.
-    auto is_alive = [&](const Fault& f) {
-      update_liveliness(t, alive, plant, limp);
-      if (f.kill == "body_reflex") return reflex_alive_;
-      return alive[static_cast<std::size_t>(*leg_index(f.kill))];
-    };
-    // The body reflex has sent its answer to the previous tick (the legs use it at this one).
-    auto reflex_answered = [&] {
-      msg::ReflexCommand r;
-      while (dds::take_one(reflex_live_, r))
-        if (r.run() == run_) reflex_tick_ = std::max<long>(reflex_tick_, static_cast<long>(r.tick()));
-      update_liveliness(t, alive, plant, limp);
-      return reflex_tick_ >= tick - 1 || !reflex_alive_;
-    };
-    auto hold = [&](const Fault& f, const std::function<bool()>& done, const std::string& what) {
-      if (!lockstep) return;
-      const auto deadline = Clock::now() + kFaultWait;
-      while (!done() && !stop_requested()) {
-        if (Clock::now() > deadline) {
-          event(t, "fault_timeout", f.process() + " was not " + what + " within " +
-                                        std::to_string(kFaultWait.count()) + " s of wall time; the run goes on");
-          return;
-        }
-        std::this_thread::sleep_for(1ms);
-      }
-    };
-    // Restarts first (a process may be restarted and killed again at the same tick).
-    for (std::size_t k = 0; k < kills_done_; ++k) {
-      const Fault& f = faults_[k];
-      if (!f.restarts() || f.restart_at() > t + 1e-9 || restarted_[k]) continue;
-      restarted_[k] = true;
-      event(t, "restart_due", f.process());
-      hold(f, [&] { return is_alive(f); }, "back");
-    }
-    for (; kills_done_ < faults_.size() && faults_[kills_done_].at <= t + 1e-9; ++kills_done_) {
-      const Fault& f = faults_[kills_done_];
-      if (f.kill == "body_reflex") hold(f, reflex_answered, "done with tick " + std::to_string(tick - 1));
-      event(t, "fault_due", f.process());
-      hold(f, [&] { return !is_alive(f); }, "seen lost");
-    }
-  }
-
-
   dds::Node node_;
   dds::fdds::DataReader* control_;
   dds::fdds::DataReader* status_in_;
@@ -397,11 +263,7 @@ class SimulatorProcess {
   std::array<msg::LegSensor, kLegCount> last_sensor_{};  // this tick's samples, for a resend
   msg::BodyState last_body_;
   std::array<LegLatency, kLegCount> latency_{};  // of this tick's commands
-  bool reflex_alive_ = false;
   long reflex_tick_ = -1;  // the newest tick the body reflex has answered (seen on reflex/LH)
-  std::vector<Fault> faults_;  // the scenario's, in time order
-  std::size_t kills_done_ = 0;
-  std::vector<bool> restarted_;  // the restart of faults_[k] is done
   long reflex_missed_ = 0;  // commands computed without the reflex of the previous tick
 };
 
