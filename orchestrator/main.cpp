@@ -1,5 +1,5 @@
 // orchestrator: the user's entry point. `orchestrator run SCENARIO.yaml` validates the scenario, runs it
-// (distributed over DDS, or in one process) and writes the run directory (DESIGN.md): scenario.yaml,
+// (distributed over DDS, or in one process) and writes the run directory (docs/architecture.md): scenario.yaml,
 // telemetry.csv, events.csv, summary.json and figures/.
 #include <CLI/CLI.hpp>
 
@@ -85,6 +85,7 @@ int run_command(const RunOptions& o) {
   Scenario s;
   try {
     s = Scenario::load(o.scenario, sets);
+    analysis_options(s);  // the analysis's own section, checked before any process starts
   } catch (const std::exception& e) {
     std::cerr << "orchestrator: bad scenario: " << e.what() << "\n";
     return 2;

@@ -1,4 +1,4 @@
-# Fault injection (issue 6): the flat experiment, with the right fore leg's controller killed (SIGKILL) at
+# Fault injection: the flat experiment, with the right fore leg's controller killed (SIGKILL) at
 # 12 s and a fresh process started 2 s later; 30 s in all. The other legs go on with no news of it: the
 # simulator sees the leg lost within the liveliness lease, applies lost_leg_policy (hold: its servos keep the
 # last set points; limp: no torque), and the restarted controller rejoins from its initial CPG and learner

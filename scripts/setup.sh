@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev
   libsimbody-dev                                             # Simbody 3.7 (physics)
   liburdfdom-dev                                             # URDF parser
-  libgtest-dev libgmock-dev libbenchmark-dev                 # tests and benchmarks
+  libgtest-dev                                               # tests
   libyaml-cpp-dev libcli11-dev                               # scenario files, command lines
   python3 python3-matplotlib python3-numpy python3-yaml      # analysis and figures
   valgrind                                                   # instruction counts (callgrind)

@@ -1,4 +1,4 @@
-# The plant (issue 3): the quadruped of robots/*.urdf in Simbody. A library with a plain API (no DDS); the
+# The plant: the quadruped of robots/*.urdf in Simbody. A library with a plain API (no DDS); the
 # simulator process (DDS shell, later) links it. Benchmarks land in build/bin/.
 find_package(Simbody REQUIRED)
 find_package(urdfdom REQUIRED PATHS /usr/lib/x86_64-linux-gnu/urdfdom/cmake)

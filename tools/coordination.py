@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Coordination under delay and loss (issue 7): the flat experiment in realtime mode with the links between
+"""Coordination under delay and loss: the flat experiment in realtime mode with the links between
 the legs and the simulator impaired (scenario key `impair`, the impaired UDPv4 transport), one run per cell of
 a delay x loss grid. Each run's summary.json gives whether a stable gait emerged, when, which, the speed and
 whether the robot fell; the table goes to OUT/coordination.csv and OUT/coordination.md, the heat map to

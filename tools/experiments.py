@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The tables and figures of docs/experiments.md, from runs made here (issue 5).
+"""The tables and figures of docs/experiments.md, from runs made here.
 
 Usage (Debian's /usr/bin/python3; the build's orchestrator, analyze_run and tools/report.py):
   tools/experiments.py OUT_DIR [--seeds 1-10] [--orchestrator build/bin/orchestrator]

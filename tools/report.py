@@ -636,7 +636,7 @@ def summary_tables(run):
         out += ["", f"Obstacle: {obstacle_title(run)}.", ""] + list(OBSTACLE_HEADER) + obstacle_rows(run)
     ck = g.get("checks", {})
     if ck:
-        out += ["", "Issue 5 requirement checks: " + ", ".join(f"{k} {yes(v)}" for k, v in ck.items()) + "."]
+        out += ["", "The paper's requirements (Experiment 1): " + ", ".join(f"{k} {yes(v)}" for k, v in ck.items()) + "."]
     timing = s.get("timing")
     if isinstance(timing, dict) and timing:
         out += ["", "Timing: " + ", ".join(f"{k} {v}" for k, v in timing.items()) + "."]

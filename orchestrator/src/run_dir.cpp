@@ -10,6 +10,8 @@
 #include <iostream>
 #include <sstream>
 
+#include <yaml-cpp/yaml.h>
+
 #include "analysis/gait_analysis.hpp"
 #include "analysis/json.hpp"
 #include "analysis/fault_analysis.hpp"
@@ -19,6 +21,12 @@
 #include "common/stats.hpp"
 
 namespace neuroloco {
+
+analysis::AnalysisOptions analysis_options(const Scenario& s) {
+  const auto& table = analysis::analysis_param_table();
+  if (s.analysis.empty()) return table.defaults();
+  return table.load(YAML::Load(s.analysis), "analysis");
+}
 
 namespace fs = std::filesystem;
 
@@ -129,7 +137,7 @@ void RunDirectory::finish(const RunOutcome& o) {
   std::string text = root.dump(2);
   try {
     if (rows_ > 0) {
-      const analysis::GaitSummary g = analysis::analyze_run_dir(dir_);
+      const analysis::GaitSummary g = analysis::analyze_run_dir(dir_, analysis_options(scenario_));
       text = analysis::merge_summary_json(text, g);
       summary_ = analysis::human_summary(g);
       std::ofstream phases(fs::path(dir_) / "gait_phases.csv");

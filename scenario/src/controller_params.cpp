@@ -91,7 +91,7 @@ const ParamTable<JointMap>& joint_map_param_table() {
           {"reflex_below_floor", &J::reflex_below_floor, 0, 0, 1, "bool",
            "the floor flattens the knee's CPG part only, so a reflex can extend a leg in stance"},
           // Fore and hind legs of a quadruped carry different loads and meet the ground at different angles
-          // (issue 5: the hind legs shuffled or locked in phase with the fore legs when all four shared one
+          // (measured: the hind legs shuffled or locked in phase with the fore legs when all four shared one
           // map). These shift the hind legs' (RH, LH) map from the shared one; 0 = one map for all legs.
           {"hind_hip1_shift", &J::hind_hip1_shift, 0.0, -1.0, 1.0, "rad", "added to hip1_offset on the hind legs"},
           {"hind_hip2_shift", &J::hind_hip2_shift, 0.0, -1.0, 1.0, "rad", "added to hip2_offset on the hind legs"},

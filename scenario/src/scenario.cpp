@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::set<std::string> kSections{"plant", "terrain", "controller", "joint_map", "reflex", "faults"};
+const std::set<std::string> kSections{"plant", "terrain", "controller", "joint_map", "reflex", "analysis", "faults"};
 const std::vector<std::string> kFaultTargets{"RF", "RH", "LF", "LH", "body_reflex"};
 
 double fault_number(const YAML::Node& n, const std::string& what) {
@@ -181,6 +181,10 @@ void load_sections(Scenario& s, const YAML::Node& root, const std::string& sourc
   s.joint_map = joint_map_param_table().load_unchecked(root["joint_map"], source, s.joint_map);
   s.reflex = reflex_param_table().load_unchecked(root["reflex"], source, s.reflex);
   if (root["faults"]) s.faults = load_faults(root["faults"], source);
+  if (const YAML::Node a = root["analysis"]; a && !a.IsNull()) {
+    if (!a.IsMap()) throw ParamError(source + ": analysis must be a map of the analysis's options (docs/analysis.md)");
+    s.analysis = YAML::Dump(merged(s.analysis.empty() ? YAML::Node() : YAML::Load(s.analysis), a));
+  }
 }
 
 // Relations between parameters, once every layer is in.
@@ -214,6 +218,12 @@ void apply_override(Scenario& s, const std::string& kv) {
   if (head == "controller") return controller_param_table().set(s.controller, rest, value, src);
   if (head == "joint_map") return joint_map_param_table().set(s.joint_map, rest, value, src);
   if (head == "reflex") return reflex_param_table().set(s.reflex, rest, value, src);
+  if (head == "analysis" && !rest.empty()) {  // checked by the orchestrator, with the rest of the section
+    YAML::Node a = s.analysis.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::Load(s.analysis);
+    a[rest] = value;
+    s.analysis = YAML::Dump(a);
+    return;
+  }
   if (key == "faults") {  // the whole list as YAML: --set 'faults=[{at: 5, kill: RF, restart_after: 1}]'
     YAML::Node list;
     try {
@@ -276,6 +286,7 @@ std::string Scenario::to_yaml() const {
   root["controller"] = controller_param_table().to_yaml(controller);
   root["joint_map"] = joint_map_param_table().to_yaml(joint_map);
   root["reflex"] = reflex_param_table().to_yaml(reflex);
+  if (!analysis.empty()) root["analysis"] = YAML::Load(analysis);
   root["faults"] = faults_to_yaml(faults);
   YAML::Emitter out;
   out << root;

@@ -444,9 +444,6 @@ double Plant::total_mass() const {
   impl_->model->system.realize(impl_->state, Stage::Position);
   return impl_->model->matter.calcSystemMass(impl_->state);
 }
-double Plant::trunk_mass() const {
-  return impl_->model->matter.getMobilizedBody(impl_->model->root).getBodyMass(impl_->state);
-}
 long Plant::rejected_set_points() const { return impl_->rejected; }
 const PlantParams& Plant::params() const { return impl_->p; }
 const TerrainParams& Plant::terrain() const { return impl_->terrain; }

@@ -113,7 +113,7 @@ inline Telemetry make_telemetry(const SyntheticRun& run) {
   return tel;
 }
 
-// The telemetry as CSV text in the contract's column order (DESIGN.md); columns the Telemetry does not hold are 0.
+// The telemetry as CSV text in the contract's column order (docs/architecture.md); columns the Telemetry does not hold are 0.
 // `omit` drops columns by name; `extra_columns` appends columns of zeros (to test tolerance).
 inline std::string to_csv(const Telemetry& tel, const std::vector<std::string>& omit = {},
                           const std::vector<std::string>& extra_columns = {}) {

@@ -272,7 +272,7 @@ TEST(GaitAnalysis, AFootThatNeverLiftsHasDutyFactorOneAndNoStrides) {
   EXPECT_FALSE(s.convergence.converged);  // no LH phase samples
 }
 
-TEST(GaitAnalysis, Issue5ChecksPassForTheProbesWalkAndFailForPaceAndInPhase) {
+TEST(GaitAnalysis, PaperRequirementsPassForTheProbesWalkAndFailForPaceAndInPhase) {
   const GaitSummary walk = analyze_gait(diagonal_sequence_walk());
   EXPECT_NEAR(walk.checks.lf_rf, 0.5, 0.01);
   EXPECT_NEAR(walk.checks.lh_rh, 0.5, 0.01);

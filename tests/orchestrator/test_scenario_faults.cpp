@@ -103,3 +103,20 @@ TEST(ScenarioModes, ImposedScenariosNameTheirGaitAndRefuseAStartWithout) {
   EXPECT_THROW(Scenario::load(kFlat, {"controller.mode=fixed"}), ParamError);
 }
 
+
+// The `analysis:` section is the analysis's: the scenario keeps it (a file's section under `--set analysis.KEY`)
+// and writes it back to scenario.yaml, where the analysis reads it.
+TEST(ScenarioAnalysis, SectionIsKeptOverriddenAndWrittenBack) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("neuroloco_analysis_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path file = dir / "s.yaml";
+  std::ofstream(file) << "base: " << kFlat << "\nanalysis: {window_s: 4, debounce_s: 0.05}\n";
+  const Scenario s = Scenario::load(file.string(), {"analysis.window_s=3"});
+  const Scenario back = Scenario::from_yaml(s.to_yaml(), "round trip");
+  EXPECT_NE(back.analysis.find("window_s: 3"), std::string::npos) << back.analysis;
+  EXPECT_NE(back.analysis.find("debounce_s: 0.05"), std::string::npos) << back.analysis;
+  EXPECT_TRUE(Scenario::load(kFlat).analysis.empty());
+  std::ofstream(file) << "base: " << kFlat << "\nanalysis: [1, 2]\n";
+  EXPECT_THROW(Scenario::load(file.string()), ParamError);
+  fs::remove_all(dir);
+}

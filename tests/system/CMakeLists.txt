@@ -12,7 +12,7 @@ target_compile_definitions(test_faults PRIVATE NEUROLOCO_BIN_DIR="${CMAKE_BINARY
                            NEUROLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_faults orchestrator simulator leg_controller body_reflex analyze_run)
 
-# Self-organisation (issue 5): the flat experiment over DDS reaches a regular, left-right alternating gait.
+# Self-organisation: the flat experiment over DDS reaches a regular, left-right alternating gait.
 neuroloco_test(test_self_organisation SOURCES test_self_organisation.cpp LIBS neuroloco_analysis)
 target_compile_definitions(test_self_organisation PRIVATE NEUROLOCO_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                            NEUROLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

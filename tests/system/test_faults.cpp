@@ -1,4 +1,4 @@
-// Fault injection (issue 6): the orchestrator kills a process with SIGKILL when the simulator announces the
+// Fault injection: the orchestrator kills a process with SIGKILL when the simulator announces the
 // scenario's fault, and starts a fresh one at the restart. In lockstep the simulator holds the tick until the
 // loss (and later the rejoin) has been seen, so a fault run is as deterministic as a plain one: it must equal
 // the in-process run, which models the same fault. The survivors must not grow with repeated restarts.

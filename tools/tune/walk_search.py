@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Random search scored by closeness to the paper's walk (issue 5), one run at a time.
+"""Random search scored by closeness to the paper's walk, one run at a time.
 
   tools/tune/walk_search.py OUT_DIR --n 300 [--set K=V]... [--range K=LO:HI]... [--seeds 3] [--seed 0]
                             [--duration 20] [--expr K=EXPR]...

@@ -25,7 +25,7 @@ namespace neuroloco::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
-// Topic names (DESIGN.md). One topic per leg for sensors, reflexes and commands, so that each leg's
+// Topic names (docs/architecture.md). One topic per leg for sensors, reflexes and commands, so that each leg's
 // controller subscribes to its own leg's topics and nothing else.
 std::string leg_sensor_topic(int leg);   // leg/RF/sensor
 std::string leg_command_topic(int leg);  // leg/RF/command

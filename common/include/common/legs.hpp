@@ -1,4 +1,4 @@
-// Leg names and order, the same everywhere (DESIGN.md): right front, right hind, left front, left hind.
+// Leg names and order, the same everywhere: right front, right hind, left front, left hind.
 #pragma once
 
 #include <array>

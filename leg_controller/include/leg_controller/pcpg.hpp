@@ -34,8 +34,6 @@ class Pcpg {
   }
   double out1() const { return c1_.output(); }
   double out2() const { return c2_.output(); }
-  const PcpgChannel& channel1() const { return c1_; }
-  const PcpgChannel& channel2() const { return c2_; }
 
  private:
   PcpgChannel c1_, c2_;

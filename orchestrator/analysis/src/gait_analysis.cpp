@@ -113,7 +113,7 @@ const ParamTable<AnalysisOptions>& analysis_param_table() {
            "a stable window holds at least this many phase samples of each leg"},
           {"gait_match_tol", &O::gait_match_tol, 0.10, 0.0, 0.5, "cycle",
            "max circular distance of each relative phase to a named gait pattern"},
-          // Issue 5 checks
+          // The paper's requirements of Experiment 1
           {"alternation_tol", &O::alternation_tol, 0.15, 0.0, 0.5, "cycle",
            "LF relative to RF and LH relative to RH within this of 0.5"},
           {"hind_lag_min", &O::hind_lag_min, 0.15, 0.0, 1.0, "cycle",
@@ -427,7 +427,7 @@ GaitSummary analyze(const Telemetry& tel, const AnalysisOptions& opt) {
     out.learning.running[leg] = gamma_stats(tel.legs[leg].gamma, i0, i1);
   }
 
-  // ---- issue 5 checks ----
+  // ---- the paper's requirements of Experiment 1 ----
   GaitChecks& ck = out.checks;
   ck.lf_rf = means[1];
   ck.lh_rh = std::isfinite(means[2]) && std::isfinite(means[0]) ? wrap01(means[2] - means[0]) : kNaN;

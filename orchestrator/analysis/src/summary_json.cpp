@@ -298,7 +298,7 @@ std::string human_summary(const GaitSummary& s) {
        "\n";
   const GaitChecks& c = s.checks;
   auto yn = [](bool b) { return b ? "yes" : "NO"; };
-  o += std::string("issue 5 checks: ") + (c.all ? "all pass" : "not all pass") + " (stable " + yn(c.stable) +
+  o += std::string("the paper's requirements (Experiment 1): ") + (c.all ? "all pass" : "not all pass") + " (stable " + yn(c.stable) +
        ", in time " + yn(c.converged_in_time) + ", LF-RF alternate " + yn(c.lf_rf_alternate) + ", LH-RH alternate " +
        yn(c.lh_rh_alternate) + ", RH follows RF " + yn(c.rh_follows_rf) + ", LH follows LF " + yn(c.lh_follows_lf) +
        ", duty " + yn(c.duty_factor_ok) + ", clearance " + yn(c.swing_clearance_ok) + ", speed " + yn(c.speed_ok) +

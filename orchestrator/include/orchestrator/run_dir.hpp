@@ -1,4 +1,4 @@
-// A run directory (DESIGN.md): scenario.yaml, telemetry.csv, events.csv and injections.csv written as the run
+// A run directory (docs/architecture.md, "A run on disk"): scenario.yaml, telemetry.csv, events.csv and injections.csv written as the run
 // goes, summary.json and figures/ at the end.
 #pragma once
 
@@ -8,11 +8,16 @@
 #include <string>
 #include <vector>
 
+#include "analysis/gait_analysis.hpp"
 #include "run/inprocess.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/telemetry.hpp"
 
 namespace neuroloco {
+
+// The run analysis's options: the defaults under the scenario's `analysis:` section. Throws ParamError naming
+// a bad key or value (the orchestrator checks it before any process starts).
+analysis::AnalysisOptions analysis_options(const Scenario& s);
 
 struct RunOutcome {
   bool completed = false;

@@ -34,6 +34,9 @@ struct Scenario {
   ControllerParams controller;
   JointMap joint_map;
   ReflexParams reflex;
+  // The `analysis:` section as YAML text ("" = none): the run analysis's options (docs/analysis.md). It is
+  // written back to scenario.yaml; its keys are checked by the orchestrator, whose analysis owns them.
+  std::string analysis;
   std::vector<Fault> faults;  // key `faults: [{at: 12.0, kill: RF, restart_after: 2.0}, ...]`, in time order
 
   // Loads `path` and applies the overrides ("controller.MI=0.08", "duration=5"). The robot's parameter file

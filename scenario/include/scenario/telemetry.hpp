@@ -1,4 +1,4 @@
-// One row of telemetry.csv per control tick (DESIGN.md's contract), built the same way by the in-process
+// One row of telemetry.csv per control tick (docs/architecture.md has the columns), built the same way by the in-process
 // run and by the DDS simulator, so that the two can be compared byte for byte; and the writers of
 // telemetry.csv and events.csv, which write as they go (a killed run stays readable up to its last row).
 #pragma once

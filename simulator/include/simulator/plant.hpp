@@ -83,7 +83,6 @@ class Plant {
   const PlantParams& params() const;
   const TerrainParams& terrain() const;
 
-  double trunk_mass() const;    // kg, the floating base body of the built model (with merged fixed links)
 
  private:
   struct Impl;

@@ -1,4 +1,4 @@
-// The faults of a run (issue 6): for each process the scenario killed, how fast its loss was seen, when it
+// The faults of a run: for each process the scenario killed, how fast its loss was seen, when it
 // came back, how long the gait took to be stable again after the rejoin, and whether the robot fell.
 // Read from the run directory's events.csv (t,kind,detail,wall_ns: fault_due, leg_lost / reflex_lost,
 // restart_due, leg_rejoined / reflex_rejoined) and injections.csv (wall_ns,action,process: when the

@@ -1,4 +1,4 @@
-// Gait analysis of one run: what the paper measures and what issue 5 requires, computed from telemetry alone
+// Gait analysis of one run: what the paper measures and the requirements of its Experiment 1, computed from telemetry alone
 // (no DDS, no simulator). Definitions and thresholds: docs/analysis.md; every threshold is a named option below
 // with its default, range and meaning declared once in analysis_param_table() (section "analysis").
 //
@@ -50,7 +50,7 @@ struct AnalysisOptions {
   double max_phase_std;        // a window is stable when every relative phase's circular std is at most this (cycle)
   int min_phase_samples;       // ... and each leg has at least this many phase samples in it
   double gait_match_tol;       // max circular distance of each relative phase to a named pattern (cycle)
-  // Issue 5 requirement checks
+  // The paper's requirements of Experiment 1
   double alternation_tol;      // LF-RF and LH-RH within this of 0.5 (cycle)
   double hind_lag_min;         // each hind leg's stance onset follows its ipsilateral fore's by at least (cycle)
   double hind_lag_max;         // ... and at most this (cycle)
@@ -145,7 +145,8 @@ struct Convergence {
   double time_after_drop_s = kNaN;         // window_end_s - drop (NaN: never)
   double first_stable_window_end_s = kNaN;  // the first stable window at all (may be a transient gait)
 };
-// Issue 5, Experiment 1. Each is false when its figure is unknown; the four phase relations are also false
+// The paper's Experiment 1 (a stable gait, the diagonal legs nearly in phase, each hind leg after its fore
+// leg, every leg stepping). Each is false when its figure is unknown; the four phase relations are also false
 // unless the final window is stable (the mean of scattered phases means nothing); the figures are kept.
 struct GaitChecks {
   double lf_rf = kNaN;   // mean phase of LF relative to RF

@@ -1,4 +1,4 @@
-// The obstacle experiment (issue 5, Experiment 2): did the robot get over the box, and how did roll, pitch and
+// The obstacle experiment (the paper's Experiment 2): did the robot get over the box, and how did roll, pitch and
 // displacement go stage by stage. Computed from telemetry (trunk x, z, roll, pitch, yaw) and the box of the
 // run's scenario (terrain.obstacle: distance = x of its near face, depth, height).
 //

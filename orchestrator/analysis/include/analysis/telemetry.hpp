@@ -1,4 +1,4 @@
-// A run's telemetry.csv (the contract in DESIGN.md, "A run on disk"), read by header name into columns.
+// A run's telemetry.csv (docs/architecture.md, "A run on disk"), read by header name into columns.
 //
 // The reader needs only the columns the analysis uses (kRequiredPoseColumns and, for every leg,
 // kRequiredLegColumns); it refuses a file that lacks any of them and names every missing one. Other columns
