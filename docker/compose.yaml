@@ -20,7 +20,7 @@
 #   NEUROLOCO_USER    uid:gid the orchestrator writes the run directory as (default 0:0)
 #   NEUROLOCO_IMPAIR  impaired links, as the scenario key impair ("delay_ms=5,loss=0.01,seed=1"), with
 #   NEUROLOCO_LINK_TRANSPORT=impaired: the simulator and the four legs send through the impaired UDPv4 transport
-#                     (docs/distributed.md); docker/run.sh sets both from the scenario's impair or --set impair=
+#                     (docs/distributed.md); docker/compose_run.sh sets both from the scenario's impair or --set impair=
 # Works with docker-compose 1.29 (the unversioned Compose Specification) and with `docker compose` v2.
 
 x-process: &process

@@ -1,4 +1,4 @@
-# Shared by docker/run.sh, docker/fault.sh and tests/docker/test_compose.sh (sourced, not run).
+# Shared by docker/compose_run.sh, docker/fault.sh and tests/docker/test_compose.sh (sourced, not run).
 # shellcheck shell=bash
 
 docker_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)

@@ -1,6 +1,6 @@
 # Parameters of robots/laikago_like.urdf that the controllers and the plant need (read under every scenario).
 # The plant's own defaults (servos, contact, integration) are the body's: docs/plant.md. Why each value here:
-# docs/locomotion.md (measured with tools/locomotion.py and plant_bench --mode gait).
+# docs/locomotion.md (measured with research/locomotion.py and plant_bench --mode gait).
 #
 # The motor neuron -> joint map, shared by every leg (the hind legs with their own knee gain and hip2 centre).
 # Chosen with the imposed trot (scenarios/trot_imposed.yaml) over 10 landing phases: a search of the map and the

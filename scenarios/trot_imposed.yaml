@@ -2,7 +2,7 @@
 # circuits. Every leg's circuit runs open loop (controller.mode: imposed: no ground-force feedback, no learning)
 # from the start of the trot (the diagonal pairs half a cycle apart); each leg is given only its own lag, and the
 # seed draws the phase of the cycle at which the robot lands. The attitude reflexes act as in flat.yaml.
-# docs/locomotion.md measures it (tools/locomotion.py).
+# docs/locomotion.md measures it (research/locomotion.py).
 base: flat.yaml
 name: trot_imposed
 duration: 44.0          # 40 s after the drop

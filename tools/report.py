@@ -90,7 +90,7 @@ def num(v):
 def find_analyzer(explicit):
     candidates = [explicit, os.environ.get("NEUROLOCO_ANALYZE_RUN"),
                   os.path.join(REPO, "build", "bin", "analyze_run"),
-                  os.path.join(REPO, "build-analysis", "bin", "analyze_run"), shutil.which("analyze_run")]
+                  shutil.which("analyze_run")]
     for c in candidates:
         if c and os.path.isfile(c) and os.access(c, os.X_OK):
             return c
@@ -698,7 +698,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+", metavar="RUN_DIR", help="run directories (each with telemetry.csv)")
     ap.add_argument("--out", help="directory for the side-by-side figures (default: the first run's directory)")
-    ap.add_argument("--analyzer", help="path of analyze_run (default: build/bin or build-analysis/bin of the repo)")
+    ap.add_argument("--analyzer", help="path of analyze_run (default: the repo's build/bin, then PATH)")
     ap.add_argument("--check", action="store_true", help="fail unless every figure was written and is non-empty")
     a = ap.parse_args()
 

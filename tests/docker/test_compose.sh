@@ -3,7 +3,7 @@
 #
 #   bash tests/docker/test_compose.sh [WORK_DIR]
 #
-# Makes the base image (docker/make_base_image.sh) and the image, then runs through docker/run.sh
+# Makes the base image (docker/make_base_image.sh) and the image, then runs through docker/compose_run.sh
 #   1. the flat experiment shortened to 6 s (hold_until is 4 s), and
 #   2. tests/docker/fault_short.yaml: RF killed at 6 s by docker/fault.sh, started again at 8 s, 12 s in all,
 #   3. the flat experiment shortened to 6 s with the links impaired (--set impair=delay_ms=4,loss=0.05,seed=7),
@@ -105,7 +105,7 @@ EOF
 step "flat experiment, 6 s"
 tr=$(now_s)
 rc=0
-COMPOSE_PROJECT_NAME="${prefix}_flat" bash "$docker_dir/run.sh" scenarios/flat.yaml --no-build --name flat \
+COMPOSE_PROJECT_NAME="${prefix}_flat" bash "$docker_dir/compose_run.sh" scenarios/flat.yaml --no-build --name flat \
   --set duration=6 || rc=$?
 step "flat run: status $rc, $(elapsed_since "$tr") s"
 check "the flat run's status is 0" test "$rc" -eq 0
@@ -114,7 +114,7 @@ check_run_dir "$NEUROLOCO_RUNS/flat"
 step "fault experiment (tests/docker/fault_short.yaml)"
 tr=$(now_s)
 rc=0
-COMPOSE_PROJECT_NAME="${prefix}_fault" bash "$docker_dir/run.sh" tests/docker/fault_short.yaml --no-build \
+COMPOSE_PROJECT_NAME="${prefix}_fault" bash "$docker_dir/compose_run.sh" tests/docker/fault_short.yaml --no-build \
   --name fault || rc=$?
 step "fault run: status $rc, $(elapsed_since "$tr") s"
 check "the fault run's status is 0" test "$rc" -eq 0
@@ -143,7 +143,7 @@ EOF
 step "impaired links, 6 s (delay 4 ms, loss 5 %)"
 tr=$(now_s)
 rc=0
-COMPOSE_PROJECT_NAME="${prefix}_impaired" bash "$docker_dir/run.sh" scenarios/flat.yaml --no-build --name impaired \
+COMPOSE_PROJECT_NAME="${prefix}_impaired" bash "$docker_dir/compose_run.sh" scenarios/flat.yaml --no-build --name impaired \
   --set duration=6 --set impair=delay_ms=4,loss=0.05,seed=7 || rc=$?
 step "impaired run: status $rc, $(elapsed_since "$tr") s"
 check "the impaired run's status is 0" test "$rc" -eq 0

@@ -3,7 +3,7 @@
 // last 10 s, every foot's median swing clearance at least 60 mm, at most one split stance in ten strides (mean
 // stance pieces per stride <= 1.1; the target is one), a duty factor in 0.45-0.75, the heading within 0.15 rad
 // over the last 10 s, no fall. A change to the body, the joint map or the
-// circuits that breaks the trot fails here; tools/locomotion.py measures the full 40 s, 10-seed table.
+// circuits that breaks the trot fails here; research/locomotion.py measures the full 40 s, 10-seed table.
 #include <gtest/gtest.h>
 
 #include <cmath>

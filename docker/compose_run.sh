@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One experiment in containers, start to end (docker/README.md):
 #
-#   docker/run.sh [SCENARIO] [--fault|--no-fault] [--name NAME] [--set KEY=VALUE]... [--no-build]
+#   docker/compose_run.sh [SCENARIO] [--fault|--no-fault] [--name NAME] [--set KEY=VALUE]... [--no-build]
 #
 # Makes the base image if it is missing (docker/make_base_image.sh), builds the image (cached), runs
 # docker/compose.yaml under a compose project of its own (so that runs at the same time do not meet) with
@@ -29,16 +29,16 @@ while [ $# -gt 0 ]; do
     --set) orch_args+=(--set "$2"); shift ;;
     --no-build) build=0 ;;
     -h|--help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
-    -*) echo "run.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+    -*) echo "compose_run.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
     *) scenario=$1 ;;
   esac
   shift
 done
-[ -f "$repo_dir/$scenario" ] || { echo "run.sh: no scenario file $scenario in $repo_dir" >&2; exit 2; }
-[ ${#compose_cmd[@]} -gt 0 ] || { echo "run.sh: neither docker-compose nor the docker compose plugin is installed" >&2; exit 2; }
+[ -f "$repo_dir/$scenario" ] || { echo "compose_run.sh: no scenario file $scenario in $repo_dir" >&2; exit 2; }
+[ ${#compose_cmd[@]} -gt 0 ] || { echo "compose_run.sh: neither docker-compose nor the docker compose plugin is installed" >&2; exit 2; }
 
 t0=$(now_s)
-say() { echo "run.sh [+$(elapsed_since "$t0") s]: $*"; }
+say() { echo "compose_run.sh [+$(elapsed_since "$t0") s]: $*"; }
 
 # The scenario's faults (a `faults:` key with at least one entry, in the file or the files it builds on) decide
 # whether fault.sh runs; the orchestrator resolves the scenario itself.
@@ -96,7 +96,7 @@ project=$COMPOSE_PROJECT_NAME
 [ -n "$name" ] || name="$(basename "$scenario" .yaml)-compose-$(date -u +%Y%m%d-%H%M%S)"
 runs=$(runs_dir)
 run="$runs/$name"
-if [ -e "$run" ]; then echo "run.sh: $run exists already" >&2; exit 2; fi
+if [ -e "$run" ]; then echo "compose_run.sh: $run exists already" >&2; exit 2; fi
 export SCENARIO=$scenario RUN_NAME=$name NEUROLOCO_RUNS=$runs NEUROLOCO_USER="$(id -u):$(id -g)"
 ORCH_ARGS=$(printf '%q ' "${orch_args[@]:-}")
 ORCH_ARGS=${ORCH_ARGS% }

@@ -6,12 +6,12 @@ whether the robot fell; the table goes to OUT/coordination.csv and OUT/coordinat
 OUT/coordination.png.
 
 Usage (Debian's /usr/bin/python3 with matplotlib):
-  tools/coordination.py OUT [--delays 0,2,5,10,20,50] [--losses 0,1,5,10] [--set K=V]... [--orchestrator PATH]
+  research/coordination.py OUT [--delays 0,2,5,10,20,50] [--losses 0,1,5,10] [--set K=V]... [--orchestrator PATH]
 
 Runs are one at a time (realtime runs must own the machine's time); an existing cell whose summary.json is there
 is reused (delete its folder to run it again). It takes about (duration + 3 s) per cell. For more seeds, run the
 grid once per seed (`--seed N --set seed=N --set plant.noise.seed=N`, its own OUT), then
-  tools/coordination.py OUT --combine A/coordination.csv,B/coordination.csv,...
+  research/coordination.py OUT --combine A/coordination.csv,B/coordination.csv,...
 writes OUT/coordination_seeds.md and OUT/coordination_seeds.png: per cell, how many seeds reached a stable gait,
 how many fell, and the median time.
 """

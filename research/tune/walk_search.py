@@ -1,12 +1,12 @@
 #!/usr/bin/python3
 """Random search scored by closeness to the paper's walk, one run at a time.
 
-  tools/tune/walk_search.py OUT_DIR --n 300 [--set K=V]... [--range K=LO:HI]... [--seeds 3] [--seed 0]
+  research/tune/walk_search.py OUT_DIR --n 300 [--set K=V]... [--range K=LO:HI]... [--seeds 3] [--seed 0]
                             [--duration 20] [--expr K=EXPR]...
 
 Each sample draws every --range uniformly, runs the flat scenario in-process for seeds 1..N (seed and
 plant.noise.seed) and scores each run (lower is better, see walk_error): a fall costs 3; otherwise the
-largest distance of the four phase figures from their issue-5 band (LF-RF and LH-RH within 0.15 of 0.5, each
+largest distance of the four phase figures from the paper's band (LF-RF and LH-RH within 0.15 of 0.5, each
 hind leg following its fore by 0.15-0.5 cycle) plus the largest circular std of the relative phases, plus
 small penalties for a short clearance, a high duty factor and a low speed. OUT_DIR/samples.csv gets the drawn
 values, the mean score and how many runs passed which checks; the best samples are printed at the end.

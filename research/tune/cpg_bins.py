@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Per-leg figures binned by the leg's CPG phase angle atan2(o2, o1) over a time window of a run.
 
-  tools/tune/cpg_bins.py RUN_DIR [--from 15] [--to 20] [--legs RF,RH] [--bins 12]
+  research/tune/cpg_bins.py RUN_DIR [--from 15] [--to 20] [--legs RF,RH] [--bins 12]
 
 Per bin (in the CPG's direction of travel: the angle decreases): share of ticks in contact, mean GRF (N),
 hip2 and knee commands (rad), knee angle, foot height (mm), knee reflex input, and the CPG's mean angular speed

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Print a compact per-tick trace of a run's telemetry.csv between two times.
 
-  tools/tune/trace.py RUN_DIR [--from T0] [--to T1] [--every N] [--legs RF,RH] [--cols grf,cmd2,cmd3,rfx3,gamma]
+  research/tune/trace.py RUN_DIR [--from T0] [--to T1] [--every N] [--legs RF,RH] [--cols grf,cmd2,cmd3,rfx3,gamma]
 
 Body columns: t, z, x, pitch, roll; per leg the chosen columns (telemetry names without the leg prefix).
 """

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Random search over parameter ranges: which parameters decide falling, stepping and convergence?
 
-  tools/tune/random_search.py OUT_DIR --n 400 [--set K=V]... [--range K=LO:HI]... [--choice K=A,B,...]...
+  research/tune/random_search.py OUT_DIR --n 400 [--set K=V]... [--range K=LO:HI]... [--choice K=A,B,...]...
                                [--seed 0] [--seeds-per-point 1]
 
 Each sample draws every --range uniformly (an integer-looking range 'LO:HI:int' draws integers) and every

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Foot path relative to the hip over one CPG cycle in the held phase (legs in the air), from a run's telemetry.
 
-  tools/tune/foot_path.py RUN_DIR [--leg RF] [--from 2.0] [--to 4.0] [--src cmd|q]
+  research/tune/foot_path.py RUN_DIR [--leg RF] [--from 2.0] [--to 4.0] [--src cmd|q]
 
 Planar forward kinematics in the leg's sagittal plane (thigh 0.200 m, calf 0.275 m; hip2 + swings the leg
 forward, knee + flexes, q = 0 straight down): x forward of the hip, z below it (positive down, so the

@@ -2,7 +2,7 @@
 """Parameter sweeps for the flat experiment: many in-process runs, at most 2 at a time, summary.json tabulated.
 
 Usage (Debian's /usr/bin/python3: numpy):
-  tools/tune/sweep.py OUT_DIR [--scenario scenarios/flat.yaml] [--set K=V]... [--grid K=V1,V2,...]...
+  research/tune/sweep.py OUT_DIR [--scenario scenarios/flat.yaml] [--set K=V]... [--grid K=V1,V2,...]...
                       [--seeds 1-10] [--jobs 2] [--extra] [--quiet]
 
 Every combination of the --grid values (cartesian product) is run once per seed; a seed N sets both
@@ -27,8 +27,8 @@ from concurrent.futures import ThreadPoolExecutor
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 # The orchestrator binary: $TUNE_ORCH if set (a private copy, so a rebuild during a sweep does not break it),
-# else build-me/bin/orchestrator.
-ORCH = os.environ.get("TUNE_ORCH", os.path.join(ROOT, "build-me", "bin", "orchestrator"))
+# else the build's, build/bin/orchestrator.
+ORCH = os.environ.get("TUNE_ORCH", os.path.join(ROOT, "build", "bin", "orchestrator"))
 LEGS = ["RF", "RH", "LF", "LH"]
 
 

@@ -2,7 +2,7 @@
 """The tables of docs/locomotion.md: the body under an imposed rhythm, measured against its targets.
 
 Usage (Debian's /usr/bin/python3; the build's orchestrator):
-  tools/locomotion.py OUT_DIR [--seeds 10] [--jobs 2] [--orchestrator build/bin/orchestrator]
+  research/locomotion.py OUT_DIR [--seeds 10] [--jobs 2] [--orchestrator build/bin/orchestrator]
                       [--only gaits,halved,drop,obstacle] [--doc docs/locomotion.md]
 
 Every run is in-process lockstep (value for value the DDS lockstep run: tests/system); a seed N sets seed=N and
@@ -31,7 +31,7 @@ from concurrent.futures import ThreadPoolExecutor
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 LEGS = ["RF", "RH", "LF", "LH"]
-BEGIN, END = "<!-- tools/locomotion.py: begin -->", "<!-- tools/locomotion.py: end -->"
+BEGIN, END = "<!-- research/locomotion.py: begin -->", "<!-- research/locomotion.py: end -->"
 
 # The targets (docs/locomotion.md): min speed over the last 10 s, per gait.
 SPEED_TARGET = {"trot": 0.35, "walk": 0.25}
@@ -297,7 +297,7 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     runner = Runner(a.out, a.orchestrator, a.jobs)
     seeds = list(range(1, a.seeds + 1))
-    md = [f"Measured by `tools/locomotion.py OUT --seeds {a.seeds}` (in-process lockstep runs; a seed sets the "
+    md = [f"Measured by `research/locomotion.py OUT --seeds {a.seeds}` (in-process lockstep runs; a seed sets the "
           "sensor noise and the phase of the cycle at which the imposed gait lands).", ""]
     if "gaits" in only or "halved" in only:
         rows, detail = measure_gaits(runner, seeds, "halved" in only)
