@@ -151,8 +151,8 @@ class LegProcess {
     in.grf = p.sensor.grf();
     in.phase = p.sensor.phase() == msg::PHASE_RUNNING ? RunPhase::kRunning : RunPhase::kHeld;
     if (reflex) {
-      in.reflex_hip2 = reflex->hip2();
-      in.reflex_knee = reflex->knee();
+      in.rfx_hip2 = reflex->hip2();
+      in.rfx_knee = reflex->knee();
     }
     const LegOutput out = circuit_->step(in);
 
@@ -166,9 +166,9 @@ class LegProcess {
     c.o1(out.o1);
     c.o2(out.o2);
     c.F(out.F);
-    c.fe(out.Fe);
-    c.rfx_hip2(in.reflex_hip2);
-    c.rfx_knee(in.reflex_knee);
+    c.fe(out.fe);
+    c.rfx_hip2(in.rfx_hip2);
+    c.rfx_knee(in.rfx_knee);
     c.reflex_tick(reflex ? static_cast<int32_t>(reflex->tick()) : -1);
     c.rejected(out.rejected);
     c.recv_ns(p.received_ns);
@@ -213,7 +213,7 @@ int main(int argc, char** argv) {
       "from the scenario the orchestrator publishes on run/control."};
   std::string leg;
   int domain = -1;
-  app.add_option("--leg", leg, "the leg this process controls")->required()->check(CLI::IsMember({"RF", "RH", "LF", "LH"}));
+  app.add_option("--leg", leg, "the leg this process controls")->required()->check(CLI::IsMember(std::vector<std::string>(kLegNames.begin(), kLegNames.end())));
   app.add_option("--domain", domain, "DDS domain id (default: $NEUROLOCO_DOMAIN or 0)")->check(CLI::Range(0, 232));
   CLI11_PARSE(app, argc, argv);
   install_stop_handlers();

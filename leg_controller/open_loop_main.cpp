@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
     const std::string path = out_dir + "/open_loop.csv";
     std::ofstream csv(path);
     if (!csv) throw std::runtime_error("cannot write " + path);
-    csv << "tick,t,phase,grf,F,Fe,gamma1,o1,o2,pcpg1,pcpg2,mn1,mn2,mn3,cmd1,cmd2,cmd3\n";
+    csv << "tick,t,phase,grf,F,fe,gamma1,o1,o2,pcpg1,pcpg2,mn1,mn2,mn3,q_cmd1,q_cmd2,q_cmd3\n";
     const long ticks = static_cast<long>(duration * rate + 0.5);
     LegOutput out;
     for (long n = 0; n < ticks; ++n) {
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
       out = leg.step(in);
       char row[512];
       std::snprintf(row, sizeof row, "%ld,%.6f,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
-                    n, t, in.phase == RunPhase::kHeld ? "held" : "running", in.grf, out.F, out.Fe, out.gamma1, out.o1,
+                    n, t, in.phase == RunPhase::kHeld ? "held" : "running", in.grf, out.F, out.fe, out.gamma1, out.o1,
                     out.o2, out.pcpg1, out.pcpg2, out.mn[0], out.mn[1], out.mn[2], out.q_cmd[0], out.q_cmd[1],
                     out.q_cmd[2]);
       csv << row;

@@ -46,11 +46,11 @@ def main():
     for k, name in (("mn1", "hip1"), ("mn2", "hip2"), ("mn3", "knee")):
         ax[2].plot(t, d[k], label=name)
     ax[2].set_ylabel("motor neurons (Eq. 3)")
-    for k, name in (("cmd1", "hip1"), ("cmd2", "hip2"), ("cmd3", "knee")):
+    for k, name in (("q_cmd1", "hip1"), ("q_cmd2", "hip2"), ("q_cmd3", "knee")):
         ax[3].plot(t, d[k], label=name)
     ax[3].set_ylabel("set point (rad)")
     ax[4].plot(t, d["F"], label="F (real, normalised)", lw=0.8)
-    ax[4].plot(t, d["Fe"], label="F_e (expected, Eq. 4)", lw=0.8)
+    ax[4].plot(t, d["fe"], label="F_e (expected, Eq. 4)", lw=0.8)
     ax[4].plot(t, d["gamma1"], label="gamma1 (Eq. 5)", lw=2)
     ax[4].set_ylabel("feedback")
     ax[4].set_xlabel("time (s)")

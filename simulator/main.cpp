@@ -28,7 +28,12 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 // Processes whose RUNNING status the simulator waits for before tick 0.
-const std::vector<std::string> kPeers{"leg_RF", "leg_RH", "leg_LF", "leg_LH", "body_reflex"};
+const std::vector<std::string> kPeers = [] {
+  std::vector<std::string> p;
+  for (const char* L : kLegNames) p.push_back(std::string("leg_") + L);
+  p.push_back("body_reflex");
+  return p;
+}();
 
 // The process: the run's control and status, and the tick loop's transport over DDS.
 class SimulatorProcess : public TickTransport {

@@ -8,7 +8,7 @@ in each hip frame over the last 3 s of running (foot_path.png: forward kinematic
 red, swing blue, the commanded path grey dotted; link lengths from the scenario's robot URDF), and the heading (yaw
 against time, and the trunk's path y against x; heading.png); and it writes RUN_DIR/report.md embedding them with
 the figures of summary.json (with its locomotion section when there). The foot-path and heading figures need the
-telemetry columns L_q1..3, L_cmd1..3 and y, yaw: without them (older runs) they are skipped with a note. Given
+telemetry columns L_q1..3, L_q_cmd1..3 and y, yaw: without them (older runs) they are skipped with a note. Given
 several runs it also draws the same quantities side by side (compare.png) and overlaid (compare_overlay.png), with
 compare.md, into --out (default: the first run's directory).
 
@@ -34,12 +34,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
-LEGS = ["RF", "RH", "LF", "LH"]
+import telemetry  # noqa: E402  (tools/telemetry.py: the one telemetry reader)
+
+LEGS = telemetry.LEGS
 PHASE_LEGS = ["RH", "LF", "LH"]
 LEG_COLOURS = {"RF": "tab:blue", "RH": "tab:orange", "LF": "tab:green", "LH": "tab:red"}
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FIGURES = ["gait_diagram", "gamma", "relative_phase", "attitude", "displacement"]
-JOINT_COLUMNS = [f"{leg}_{c}{j}" for leg in LEGS for c in ("q", "cmd") for j in (1, 2, 3)]
+JOINT_COLUMNS = [f"{leg}_{c}{j}" for leg in LEGS for c in ("q", "q_cmd") for j in (1, 2, 3)]
 HEADING_COLUMNS = ["y", "yaw"]
 OPTIONAL_COLUMNS = HEADING_COLUMNS + JOINT_COLUMNS
 DEFAULT_LINKS = (0.200, 0.275)  # thigh, calf (knee to foot-sphere centre), m: laikago_like.urdf
@@ -48,31 +50,15 @@ DEFAULT_LINKS = (0.200, 0.275)  # thigh, calf (knee to foot-sphere centre), m: l
 # ---------------------------------------------------------------- reading a run
 
 def read_telemetry(path):
-    """Columns needed for the figures, as numpy arrays; a truncated last line is ignored (as the C++ reader)."""
-    with open(path, newline="") as f:
-        text = f.read()
-    lines = text.split("\n")
-    if lines and lines[-1] == "":
-        lines.pop()  # the file ended with a newline
-    elif lines:
-        lines.pop()  # the last line was cut mid-write
-    if not lines:
-        sys.exit(f"report: {path} is empty")
-    header = [h.strip() for h in lines[0].rstrip("\r").split(",")]
-    want = ["t", "phase", "x", "z", "roll", "pitch"] + [f"{leg}_{c}" for leg in LEGS for c in ("contact", "gamma")]
-    missing = [w for w in want if w not in header]
-    if missing:
-        sys.exit(f"report: {path} lacks column(s) {', '.join(missing)}")
-    want += [w for w in OPTIONAL_COLUMNS if w in header]  # read when there (the foot-path and heading figures)
-    idx = {h: i for i, h in enumerate(header)}
-    rows = [r for r in csv.reader(line.rstrip("\r") for line in lines[1:] if line.strip()) if len(r) == len(header)]
-    cols = {}
-    for w in want:
-        i = idx[w]
-        if w == "phase":
-            cols[w] = np.array([r[i].strip() == "running" for r in rows])
-        else:
-            cols[w] = np.array([float(r[i]) for r in rows])
+    """Columns needed for the figures, as numpy arrays (tools/telemetry.py); `phase` is True after the drop."""
+    want = ["t", "phase", "x", "z", "roll", "pitch"] + [f"{leg}_{c}" for leg in LEGS for c in ("contact", "gamma1")]
+    try:
+        cols = telemetry.read_telemetry(path, required=want, columns=want + OPTIONAL_COLUMNS)
+    except telemetry.TelemetryError as e:
+        sys.exit(f"report: {e}")
+    if not len(cols["t"]):
+        sys.exit(f"report: {path} has no rows")
+    cols["phase"] = cols.pop("running")
     return cols
 
 
@@ -192,7 +178,7 @@ def draw_gait_diagram(ax, run, label=True):
 
 def draw_gamma(ax, run, label=True):
     for leg in LEGS:
-        ax.plot(run.tel["t"], run.tel[f"{leg}_gamma"], lw=1, color=LEG_COLOURS[leg], label=leg if label else None)
+        ax.plot(run.tel["t"], run.tel[f"{leg}_gamma1"], lw=1, color=LEG_COLOURS[leg], label=leg if label else None)
     ax.set_ylabel("gamma1")
     mark_events(ax, run, False)
 
@@ -369,7 +355,7 @@ def draw_foot_path(run, path):
         for c, leg in enumerate(row):
             ax = axs[r][c]
             x, z = foot_xz(*(tel[f"{leg}_q{j}"][keep] for j in (1, 2, 3)), l1, l2)
-            cx, cz = foot_xz(*(tel[f"{leg}_cmd{j}"][keep] for j in (1, 2, 3)), l1, l2)
+            cx, cz = foot_xz(*(tel[f"{leg}_q_cmd{j}"][keep] for j in (1, 2, 3)), l1, l2)
             stance = tel[f"{leg}_contact"][keep] >= 0.5
             ax.plot(cx, cz, ":", color="0.45", lw=1, label="commanded")
             ax.plot(x[stance], z[stance], ".", ms=4, color="tab:red", label="stance (measured)")

@@ -50,7 +50,7 @@ LegOutput LegCircuit::step(const LegInput& in) {
     F_ = (1.0 - p_.grf_lowpass) * std::max(0.0, in.grf) / p_.grf_norm + p_.grf_lowpass * F_;
   else
     ++rejected_;
-  double rfx_hip2 = in.reflex_hip2, rfx_knee = in.reflex_knee;
+  double rfx_hip2 = in.rfx_hip2, rfx_knee = in.rfx_knee;
   if (!std::isfinite(rfx_hip2) || !std::isfinite(rfx_knee)) {
     rfx_hip2 = rfx_knee = 0;
     ++rejected_;
@@ -89,7 +89,7 @@ LegOutput LegCircuit::step(const LegInput& in) {
   out.pcpg1 = pcpg_.out1();
   out.pcpg2 = pcpg_.out2();
   out.F = F_;
-  out.Fe = fe;
+  out.fe = fe;
   out.gamma1 = g1;
   out.gamma2 = g2;
   out.k_fast = learner_.fast();

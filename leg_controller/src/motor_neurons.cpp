@@ -5,10 +5,10 @@
 
 namespace neuroloco {
 
-void MotorNeurons::step(double vrn_hip2, double vrn_knee, double reflex_hip2, double reflex_knee) {
+void MotorNeurons::step(double vrn_hip2, double vrn_knee, double rfx_hip2, double rfx_knee) {
   o_[kHip1] = std::tanh(bias_[kHip1]);
-  o_[kHip2] = std::tanh(w_hip2_ * vrn_hip2 + reflex_hip2 + bias_[kHip2]);
-  o_[kKnee] = std::tanh(w_knee_ * vrn_knee + reflex_knee + bias_[kKnee]);
+  o_[kHip2] = std::tanh(w_hip2_ * vrn_hip2 + rfx_hip2 + bias_[kHip2]);
+  o_[kKnee] = std::tanh(w_knee_ * vrn_knee + rfx_knee + bias_[kKnee]);
   knee_cpg_ = std::tanh(w_knee_ * vrn_knee + bias_[kKnee]);
 }
 

@@ -12,7 +12,7 @@ target_include_directories(neuroloco_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 # neuroloco_common for the declared-once parameter table of the analysis options.
 # urdfdom for the robot's mass (the cost of transport), yaml-cpp for the run's scenario.yaml.
 find_package(urdfdom REQUIRED PATHS /usr/lib/x86_64-linux-gnu/urdfdom/cmake)
-target_link_libraries(neuroloco_analysis PUBLIC neuroloco_common PRIVATE urdfdom::urdfdom_model neuroloco_warnings)
+target_link_libraries(neuroloco_analysis PUBLIC neuroloco_scenario PRIVATE urdfdom::urdfdom_model neuroloco_warnings)
 
 find_package(CLI11 REQUIRED)
 add_executable(analyze_run src/analyze_run_main.cpp)

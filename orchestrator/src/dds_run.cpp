@@ -28,7 +28,11 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 const std::vector<std::string>& process_names() {
-  static const std::vector<std::string> names{"simulator", "body_reflex", "leg_RF", "leg_RH", "leg_LF", "leg_LH"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n{"simulator", "body_reflex"};
+    for (const char* L : kLegNames) n.push_back(std::string("leg_") + L);
+    return n;
+  }();
   return names;
 }
 

@@ -32,7 +32,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-double wall_now() {
+double monotonic_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
@@ -172,7 +172,7 @@ Progress::Progress(bool enabled, double duration_s) : enabled_(enabled), duratio
 
 void Progress::show(double t_sim) {
   if (!enabled_) return;
-  const double now = wall_now();
+  const double now = monotonic_s();
   if (!started_) {  // the clock starts with the first tick, so start-up does not count
     started_ = true;
     start_ = now;

@@ -12,8 +12,12 @@ what the hip is doing while the foot is lifted.
 import argparse
 import math
 import os
+import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "tools"))
+from telemetry import read_telemetry  # noqa: E402  (tools/telemetry.py: the one telemetry reader)
 
 L1, L2 = 0.200, 0.275
 
@@ -30,10 +34,10 @@ def main():
     ap.add_argument("--leg", default="RF")
     ap.add_argument("--from", dest="t0", type=float, default=2.0)
     ap.add_argument("--to", dest="t1", type=float, default=4.0)
-    ap.add_argument("--src", default="cmd", choices=["cmd", "q"])
+    ap.add_argument("--src", default="q_cmd", choices=["q_cmd", "q"])
     ap.add_argument("--quiet", action="store_true")
     a = ap.parse_args()
-    d = np.genfromtxt(os.path.join(a.run, "telemetry.csv"), delimiter=",", names=True)
+    d = read_telemetry(os.path.join(a.run, "telemetry.csv"))
     t = d["t"]
     m = (t >= a.t0) & (t <= a.t1)
     h = d["%s_%s2" % (a.leg, a.src)][m]

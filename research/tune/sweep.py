@@ -28,6 +28,9 @@ from concurrent.futures import ThreadPoolExecutor
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 # The orchestrator binary: $TUNE_ORCH if set (a private copy, so a rebuild during a sweep does not break it),
 # else the build's, build/bin/orchestrator.
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from telemetry import read_telemetry  # noqa: E402  (tools/telemetry.py: the one telemetry reader)
+
 ORCH = os.environ.get("TUNE_ORCH", os.path.join(ROOT, "build", "bin", "orchestrator"))
 LEGS = ["RF", "RH", "LF", "LH"]
 
@@ -132,7 +135,7 @@ def extra_figures(run_dir, t0=None):
     p = os.path.join(run_dir, "telemetry.csv")
     if not os.path.exists(p):
         return {}
-    d = np.genfromtxt(p, delimiter=",", names=True)
+    d = read_telemetry(p)
     t = d["t"]
     tend = t[-1]
     m = t >= (tend - 5 if t0 is None else t0)
@@ -145,27 +148,25 @@ def extra_figures(run_dir, t0=None):
         c = d[L + "_contact"][m] > 0.5
         f["stance_" + L] = float(np.mean(c))
         f["grf_" + L] = float(np.mean(d[L + "_grf"][m]))
-    f.update(drop_phase(d, p))
+    f.update(drop_phase(d))
     return f
 
 
-def drop_phase(d, telemetry_path):
+def drop_phase(d):
     """Each leg's CPG phase at the drop (the first running tick): atan2(o2, o1) in cycles [0, 1), and whether
     its knee was lifted then (command above its lowest value over the held phase + 0.01 rad). The CPG runs
     clockwise (the angle decreases); on the default point the stance stall sits near 0.37 (+135 deg) and the
     knee is lifted over about 0.12-0.8 (+45 to -75 deg)."""
     import numpy as np
-    with open(telemetry_path) as fh:  # the phase column is text (held / running): genfromtxt reads it as nan
-        col = fh.readline().strip().split(",").index("phase")
-        held = np.array([line.split(",")[col] == "held" for line in fh if line.count(",") >= col])[: len(d)]
+    held = ~d["running"]
     run = np.where(~held)[0]
     if len(run) == 0:
         return {}
     i = run[0]
     f = {}
     for L in LEGS:
-        f["drop_ph_" + L] = round(float(np.arctan2(d[L + "_cpg2"][i], d[L + "_cpg1"][i]) / (2 * np.pi)) % 1.0, 3)
-        k = d[L + "_cmd3"]
+        f["drop_ph_" + L] = round(float(np.arctan2(d[L + "_o2"][i], d[L + "_o1"][i]) / (2 * np.pi)) % 1.0, 3)
+        k = d[L + "_q_cmd3"]
         f["drop_lift_" + L] = bool(k[i] > np.min(k[held]) + 0.01) if held.any() else None
     return f
 

@@ -7,8 +7,12 @@ Body columns: t, z, x, pitch, roll; per leg the chosen columns (telemetry names 
 """
 import argparse
 import os
+import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "tools"))
+from telemetry import read_telemetry  # noqa: E402  (tools/telemetry.py: the one telemetry reader)
 
 
 def main():
@@ -18,9 +22,9 @@ def main():
     ap.add_argument("--to", dest="t1", type=float, default=1e9)
     ap.add_argument("--every", type=int, default=1)
     ap.add_argument("--legs", default="RF,RH,LF,LH")
-    ap.add_argument("--cols", default="grf,fz,cmd2,cmd3,rfx3,gamma")
+    ap.add_argument("--cols", default="grf,foot_height,q_cmd2,q_cmd3,rfx_knee,gamma1")
     a = ap.parse_args()
-    d = np.genfromtxt(os.path.join(a.run, "telemetry.csv"), delimiter=",", names=True)
+    d = read_telemetry(os.path.join(a.run, "telemetry.csv"))
     t = d["t"]
     idx = np.where((t >= a.t0) & (t <= a.t1))[0][:: a.every]
     legs = a.legs.split(",")
@@ -37,7 +41,7 @@ def main():
                 v = d[L + "_" + c][i]
                 if c == "grf":
                     vals.append("%4.0f" % v)
-                elif c == "fz":
+                elif c == "foot_height":
                     vals.append("%4.0f" % (1000 * v))
                 else:
                     vals.append("%+.2f" % v)

@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "common/legs.hpp"
 #include "scenario/controller_params.hpp"
 
 namespace neuroloco {
@@ -16,7 +17,12 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::set<std::string> kSections{"plant", "terrain", "controller", "joint_map", "reflex", "analysis", "faults"};
-const std::vector<std::string> kFaultTargets{"RF", "RH", "LF", "LH", "body_reflex"};
+// What a fault may kill: a leg's controller (by its leg's name) or the body reflex.
+const std::vector<std::string> kFaultTargets = [] {
+  std::vector<std::string> t(kLegNames.begin(), kLegNames.end());
+  t.push_back("body_reflex");
+  return t;
+}();
 
 double fault_number(const YAML::Node& n, const std::string& what) {
   try {

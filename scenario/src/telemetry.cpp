@@ -5,12 +5,11 @@
 namespace neuroloco {
 
 std::string telemetry_header() {
-  std::string h = "tick,t,phase,x,y,z,roll,pitch,yaw,vx";
+  std::string h;
+  for (const char* c : kTrunkColumns) h += std::string(h.empty() ? "" : ",") + c;
   for (const char* L : kLegNames)
-    for (const char* c : {"alive", "contact", "grf", "fz", "gamma", "cpg1", "cpg2", "fe", "q1", "q2", "q3", "cmd1",
-                          "cmd2", "cmd3", "rfx2", "rfx3", "energy"})
-      h += std::string(",") + L + "_" + c;
-  return h + ",loop_us";
+    for (const char* c : kLegColumns) h += std::string(",") + L + "_" + c;
+  return h + "," + kLoopColumn;
 }
 
 namespace {
@@ -29,8 +28,9 @@ void append_csv_row(std::string& out, const TelemetryRecord& r) {
   for (const LegRecord& l : r.legs) {
     out += l.alive ? ",1" : ",0";
     out += l.contact ? ",1" : ",0";
-    for (double v : {l.grf, l.fz, l.report.gamma, l.report.cpg1, l.report.cpg2, l.report.fe, l.q[0], l.q[1], l.q[2],
-                     l.report.cmd[0], l.report.cmd[1], l.report.cmd[2], l.report.rfx2, l.report.rfx3, l.energy})
+    for (double v : {l.grf, l.foot_height, l.report.gamma1, l.report.o1, l.report.o2, l.report.fe, l.q[0], l.q[1],
+                     l.q[2], l.report.q_cmd[0], l.report.q_cmd[1], l.report.q_cmd[2], l.report.rfx_hip2,
+                     l.report.rfx_knee, l.energy})
       num(out, v);
   }
   num(out, r.loop_us);

@@ -21,17 +21,17 @@ msg::TelemetryRow to_msg(const TelemetryRecord& r, std::uint64_t run) {
     t.alive(l.alive);
     t.contact(l.contact);
     t.grf(l.grf);
-    t.fz(l.fz);
-    t.gamma(l.report.gamma);
-    t.cpg1(l.report.cpg1);
-    t.cpg2(l.report.cpg2);
+    t.foot_height(l.foot_height);
+    t.gamma1(l.report.gamma1);
+    t.o1(l.report.o1);
+    t.o2(l.report.o2);
     t.fe(l.report.fe);
     for (std::size_t j = 0; j < 3; ++j) {
       t.q()[j] = l.q[j];
-      t.cmd()[j] = l.report.cmd[j];
+      t.q_cmd()[j] = l.report.q_cmd[j];
     }
-    t.rfx2(l.report.rfx2);
-    t.rfx3(l.report.rfx3);
+    t.rfx_hip2(l.report.rfx_hip2);
+    t.rfx_knee(l.report.rfx_knee);
     t.energy(l.energy);
     t.to_leg_us(l.latency.to_leg_us);
     t.compute_us(l.latency.compute_us);
@@ -59,17 +59,17 @@ TelemetryRecord from_msg(const msg::TelemetryRow& m) {
     l.alive = t.alive();
     l.contact = t.contact();
     l.grf = t.grf();
-    l.fz = t.fz();
-    l.report.gamma = t.gamma();
-    l.report.cpg1 = t.cpg1();
-    l.report.cpg2 = t.cpg2();
+    l.foot_height = t.foot_height();
+    l.report.gamma1 = t.gamma1();
+    l.report.o1 = t.o1();
+    l.report.o2 = t.o2();
     l.report.fe = t.fe();
     for (std::size_t j = 0; j < 3; ++j) {
       l.q[j] = t.q()[j];
-      l.report.cmd[j] = t.cmd()[j];
+      l.report.q_cmd[j] = t.q_cmd()[j];
     }
-    l.report.rfx2 = t.rfx2();
-    l.report.rfx3 = t.rfx3();
+    l.report.rfx_hip2 = t.rfx_hip2();
+    l.report.rfx_knee = t.rfx_knee();
     l.energy = t.energy();
     l.latency = {t.to_leg_us(), t.compute_us(), t.to_sim_us()};
   }

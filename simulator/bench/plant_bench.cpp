@@ -294,7 +294,7 @@ void report_gait(const Options& o) {
       if (k == ticks - 600) xa = s.body.x, ya = s.body.y, yaw_a = yaw;
       if (k > ticks - 600)
         for (std::size_t l = 0; l < kLegs; ++l) {
-          if (!s.legs[l].contact) peak[l] = std::max(peak[l], s.legs[l].foot_clearance);
+          if (!s.legs[l].contact) peak[l] = std::max(peak[l], s.legs[l].foot_height);
           else if (peak[l] > 0) sum_peak[l] += peak[l], ++swings[l], peak[l] = 0;
         }
     }

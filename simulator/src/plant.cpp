@@ -395,11 +395,11 @@ PlantSensors Plant::sensors() const {
     s.grf = f.grf[l] + m.grf_noise[l];
     s.contact = f.grf[l] > m.p.contact_threshold;
     s.spring = m.has_spring[l] ? q[m.spring_q[l]] : 0;
-    s.foot_clearance = 1e9;
+    s.foot_height = 1e9;
     for (const auto& sp : f.spheres)
       if (sp.leg == leg)
-        s.foot_clearance = std::min(
-            s.foot_clearance, clearance(sm.matter.getMobilizedBody(sp.body).getBodyTransform(m.state) * sp.center_B,
+        s.foot_height = std::min(
+            s.foot_height, clearance(sm.matter.getMobilizedBody(sp.body).getBodyTransform(m.state) * sp.center_B,
                                         sp.r, f.terrain));
   }
   const MobilizedBody& base = sm.matter.getMobilizedBody(sm.root);

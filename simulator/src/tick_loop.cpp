@@ -24,7 +24,7 @@ TelemetryRecord make_record(long tick, const sim::PlantSensors& s, const std::ar
     l.alive = alive[i];
     l.contact = ls.contact;
     l.grf = ls.grf;
-    l.fz = ls.foot_clearance;
+    l.foot_height = ls.foot_height;
     l.energy = ls.energy;
     l.report = reports[i];
     for (std::size_t j = 0; j < 3; ++j) l.q[j] = ls.q[j];

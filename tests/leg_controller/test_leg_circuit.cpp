@@ -157,8 +157,8 @@ TEST(LegCircuit, CpgEntrainsToAPeriodicGroundLoad) {
 TEST(LegCircuit, ReflexShiftsHip2AndKneeMotorNeurons) {
   LegCircuit plain(kP, kMap), reflexed(kP, kMap);
   LegInput in;
-  in.reflex_hip2 = -0.3;
-  in.reflex_knee = 0.4;
+  in.rfx_hip2 = -0.3;
+  in.rfx_knee = 0.4;
   for (int n = 0; n < 50; ++n) {
     const LegOutput a = plain.step({}), b = reflexed.step(in);
     EXPECT_EQ(a.mn[kHip1], b.mn[kHip1]);
@@ -174,7 +174,7 @@ TEST(LegCircuit, RejectsNonFiniteInputsWithoutThrowing) {
   in.grf = 100;
   leg.step(in);
   in.grf = std::numeric_limits<double>::quiet_NaN();
-  in.reflex_knee = std::numeric_limits<double>::infinity();
+  in.rfx_knee = std::numeric_limits<double>::infinity();
   LegOutput out;
   EXPECT_NO_THROW(out = leg.step(in));
   EXPECT_EQ(out.rejected, 2u);
@@ -233,7 +233,7 @@ TEST(JointMap, ReflexActsBelowTheKneeFloor) {
   floored.knee_floor = 0.5;  // above the knee neuron's range: the CPG part is always floored
   LegCircuit plain(kP, floored), reflexed(kP, floored);
   LegInput in;
-  in.reflex_knee = -0.3;
+  in.rfx_knee = -0.3;
   for (int n = 0; n < 60; ++n) {
     const double a = plain.step({}).q_cmd[kKnee], b = reflexed.step(in).q_cmd[kKnee];
     if (n > 2) {

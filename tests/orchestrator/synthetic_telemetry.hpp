@@ -89,8 +89,8 @@ inline Telemetry make_telemetry(const SyntheticRun& run) {
       L.grf.push_back(stance ? 60.0 + 20.0 * std::sin(3.14159265358979 * u / g.duty) : 0.0);
       double fz = 0.10;  // held in the air
       if (running) fz = stance ? -0.004 : g.clearance_m[leg] * std::sin(3.14159265358979 * (u - g.duty) / (1 - g.duty));
-      L.fz.push_back(fz);
-      L.gamma.push_back(run.gamma(t, static_cast<int>(leg)));
+      L.foot_height.push_back(fz);
+      L.gamma1.push_back(run.gamma(t, static_cast<int>(leg)));
       L.alive.push_back(1);
       cpg1[leg].push_back(0.88 * std::sin(kTwoPi * s));
       cpg2[leg].push_back(0.88 * std::cos(kTwoPi * s));
@@ -102,27 +102,26 @@ inline Telemetry make_telemetry(const SyntheticRun& run) {
     for (std::size_t i = i0; i < i0 + static_cast<std::size_t>(o.ticks) && i < L.contact.size(); ++i) {
       L.contact[i] = o.stance ? 1 : 0;
       L.grf[i] = o.stance ? 50.0 : 0.0;
-      if (!o.stance) L.fz[i] = 0.002;
+      if (!o.stance) L.foot_height[i] = 0.002;
     }
   }
   for (std::size_t leg = 0; leg < 4; ++leg) {
-    tel.extra[leg_column(static_cast<int>(leg), "cpg1")] = cpg1[leg];
-    tel.extra[leg_column(static_cast<int>(leg), "cpg2")] = cpg2[leg];
+    tel.extra[leg_column(static_cast<int>(leg), "o1")] = cpg1[leg];
+    tel.extra[leg_column(static_cast<int>(leg), "o2")] = cpg2[leg];
   }
   tel.extra["loop_us"] = std::vector<double>(static_cast<std::size_t>(n), 450.0);
   return tel;
 }
 
-// The telemetry as CSV text in the contract's column order (docs/architecture.md); columns the Telemetry does not hold are 0.
+// The telemetry as CSV text in the columns' declared order (scenario/telemetry.hpp); columns the Telemetry does not
+// hold are 0.
 // `omit` drops columns by name; `extra_columns` appends columns of zeros (to test tolerance).
 inline std::string to_csv(const Telemetry& tel, const std::vector<std::string>& omit = {},
                           const std::vector<std::string>& extra_columns = {}) {
-  std::vector<std::string> cols = {"tick", "t", "phase", "x", "y", "z", "roll", "pitch", "yaw", "vx"};
-  const char* per_leg[] = {"alive", "contact", "grf", "fz", "gamma", "cpg1", "cpg2", "fe", "q1", "q2", "q3",
-                           "cmd1",  "cmd2",    "cmd3", "rfx2", "rfx3", "energy"};
+  std::vector<std::string> cols(kTrunkColumns.begin(), kTrunkColumns.end());
   for (int leg = 0; leg < 4; ++leg)
-    for (const char* c : per_leg) cols.push_back(leg_column(leg, c));
-  cols.push_back("loop_us");
+    for (const char* c : kLegColumns) cols.push_back(leg_column(leg, c));
+  cols.push_back(kLoopColumn);
   for (const auto& e : extra_columns) cols.push_back(e);
   std::vector<std::string> kept;
   for (const auto& c : cols) {
@@ -151,8 +150,8 @@ inline std::string to_csv(const Telemetry& tel, const std::vector<std::string>& 
         const std::string p = std::string(kLegNames[leg]) + "_";
         if (c == p + "contact") pose(L.contact), done = true;
         else if (c == p + "grf") pose(L.grf), done = true;
-        else if (c == p + "fz") pose(L.fz), done = true;
-        else if (c == p + "gamma") pose(L.gamma), done = true;
+        else if (c == p + "foot_height") pose(L.foot_height), done = true;
+        else if (c == p + "gamma1") pose(L.gamma1), done = true;
         else if (c == p + "alive") pose(L.alive), done = true;
       }
       if (!done) {

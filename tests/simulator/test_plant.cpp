@@ -45,7 +45,7 @@ bool all_finite(const PlantSensors& s) {
   for (double v : {b.x, b.y, b.z, b.roll, b.pitch, b.yaw, b.vx, b.vy, b.vz, b.wx, b.wy, b.wz}) ok = ok && std::isfinite(v);
   for (const auto& l : s.legs) {
     for (int j = 0; j < 3; ++j) ok = ok && std::isfinite(l.q[j]) && std::isfinite(l.qd[j]) && std::isfinite(l.tau[j]);
-    ok = ok && std::isfinite(l.grf) && std::isfinite(l.foot_clearance) && std::isfinite(l.spring);
+    ok = ok && std::isfinite(l.grf) && std::isfinite(l.foot_height) && std::isfinite(l.spring);
   }
   return ok;
 }
@@ -77,8 +77,8 @@ TEST(Plant, StandsStillUnderTheServos) {
       EXPECT_GT(l.grf, 0.18 * sum) << "t " << s.t;  // each foot roughly a quarter
       EXPECT_LT(l.grf, 0.32 * sum) << "t " << s.t;
       EXPECT_TRUE(l.contact);
-      EXPECT_LT(l.foot_clearance, 0);  // pressed into the ground a little
-      EXPECT_GT(l.foot_clearance, -0.006);
+      EXPECT_LT(l.foot_height, 0);  // pressed into the ground a little
+      EXPECT_GT(l.foot_height, -0.006);
       EXPECT_EQ(l.spring, 0);  // the foot is rigid: no spring
     }
     z_min = std::min(z_min, s.body.z);
@@ -195,15 +195,15 @@ TEST(Plant, FeetOnTheBoxCarryLoadAndDoNotSinkThrough) {
   for (int k = 0; k < 4 * 60; ++k) {
     s = plant.step(pose(p));
     // The landing impact (a 90 mm fall) presses the feet about 1 cm in for a moment; never through.
-    for (const auto& l : s.legs) EXPECT_GT(l.foot_clearance, -0.015) << "t " << s.t;
+    for (const auto& l : s.legs) EXPECT_GT(l.foot_height, -0.015) << "t " << s.t;
   }
   const double mg = plant.total_mass() * p.gravity;
   EXPECT_NEAR(total_grf(s), mg, 0.02 * mg);
   for (const auto& l : s.legs) {
     EXPECT_TRUE(l.contact);
     EXPECT_GT(l.grf, 0.18 * mg);
-    EXPECT_LT(l.foot_clearance, 0);
-    EXPECT_GT(l.foot_clearance, -0.006);
+    EXPECT_LT(l.foot_height, 0);
+    EXPECT_GT(l.foot_height, -0.006);
   }
   // Standing about 0.42 m above the box top.
   EXPECT_GT(s.body.z, t.obstacle_height + 0.40);
@@ -226,7 +226,7 @@ TEST(Plant, StepsOntoTheBoxEdgeWithoutFallingIn) {
   for (int l : {0, 2}) {
     EXPECT_TRUE(s.legs[static_cast<std::size_t>(l)].contact);
     EXPECT_GT(s.legs[static_cast<std::size_t>(l)].grf, 40);
-    EXPECT_GT(s.legs[static_cast<std::size_t>(l)].foot_clearance, -0.008);
+    EXPECT_GT(s.legs[static_cast<std::size_t>(l)].foot_height, -0.008);
   }
 }
 

@@ -126,7 +126,7 @@ TEST(Faults, KilledBodyReflexDoesNotStopTheRun) {
   EXPECT_NE(slurp(dds_dir + "/events.csv").find("3.000000,reflex_lost,body_reflex"), std::string::npos);
   // From the tick after the kill no leg has reflex input.
   for (const char* leg : {"RF", "RH", "LF", "LH"}) {
-    const auto knee = column(dds_dir, std::string(leg) + "_rfx3");
+    const auto knee = column(dds_dir, std::string(leg) + "_rfx_knee");
     ASSERT_EQ(knee.size(), 6u * 60u) << leg;
     for (std::size_t n = 181; n < knee.size(); ++n) ASSERT_EQ(std::stod(knee[n]), 0.0) << leg << " tick " << n;
   }

@@ -9,6 +9,7 @@ namespace neuroloco {
 
 constexpr int kLegCount = 4;
 constexpr std::array<const char*, kLegCount> kLegNames{"RF", "RH", "LF", "LH"};
+enum Leg : int { RF = 0, RH = 1, LF = 2, LH = 3 };  // indices into kLegNames
 
 // The index of a leg name ("RF" -> 0), or nothing.
 inline std::optional<int> leg_index(const std::string& name) {

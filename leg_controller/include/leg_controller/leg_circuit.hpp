@@ -27,8 +27,8 @@ struct LegInput {
                               // joints; the angles are carried for telemetry and for extensions.
   double grf = 0;             // vertical ground reaction force on this leg's foot (N)
   RunPhase phase = RunPhase::kHeld;
-  double reflex_hip2 = 0;     // reflex commands into the hip2 and knee motor neurons (from body_reflex)
-  double reflex_knee = 0;
+  double rfx_hip2 = 0;     // reflex commands into the hip2 and knee motor neurons (from body_reflex)
+  double rfx_knee = 0;
 };
 
 struct LegOutput {
@@ -37,7 +37,7 @@ struct LegOutput {
   double o1 = 0, o2 = 0;          // CPG outputs
   double pcpg1 = 0, pcpg2 = 0;    // PCPG outputs
   double F = 0;                   // normalised, low-passed GRF fed to the CPG and the learner (F_r)
-  double Fe = 0;                  // expected GRF of the forward model, F_e(n)
+  double fe = 0;                  // expected GRF of the forward model, F_e(n)
   double gamma1 = 0, gamma2 = 0;  // feedback gains applied this step (0 while held)
   double k_fast = 0, k_slow = 0;  // learner states
   std::uint32_t rejected = 0;     // inputs rejected so far (non-finite values replaced)

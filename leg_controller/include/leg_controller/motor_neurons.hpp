@@ -16,8 +16,8 @@ class MotorNeurons {
 
   // Eq. 3, o_i(n+1) = tanh(sum_j w_ij o_j(n) + B_i), with unit weights from the reflex and weights w_mn_hip2,
   // w_mn_knee (the paper's: 1) from the VRNs:
-  //   hip1 = tanh(B1);  hip2 = tanh(w_h vrn_hip2 + reflex_hip2 + B2);  knee = tanh(w_k vrn_knee + reflex_knee + B3)
-  void step(double vrn_hip2, double vrn_knee, double reflex_hip2, double reflex_knee);
+  //   hip1 = tanh(B1);  hip2 = tanh(w_h vrn_hip2 + rfx_hip2 + B2);  knee = tanh(w_k vrn_knee + rfx_knee + B3)
+  void step(double vrn_hip2, double vrn_knee, double rfx_hip2, double rfx_knee);
 
   const std::array<double, 3>& outputs() const { return o_; }
   double knee() const { return o_[kKnee]; }

@@ -317,7 +317,7 @@ GaitSummary analyze(const Telemetry& tel, const AnalysisOptions& opt) {
       }
       st.duty_factor = st.stance_s / st.period_s;
       st.swing_clearance_m = -std::numeric_limits<double>::infinity();
-      for (std::size_t k = last_end; k < next.b; ++k) st.swing_clearance_m = std::max(st.swing_clearance_m, L.fz[i0 + k]);
+      for (std::size_t k = last_end; k < next.b; ++k) st.swing_clearance_m = std::max(st.swing_clearance_m, L.foot_height[i0 + k]);
       g.strides.push_back(st);
     }
     // Per-leg figures over the complete strides in the final window.
@@ -423,8 +423,8 @@ GaitSummary analyze(const Telemetry& tel, const AnalysisOptions& opt) {
 
   // ---- learning ----
   for (std::size_t leg = 0; leg < kLegs; ++leg) {
-    out.learning.final_window[leg] = gamma_stats(tel.legs[leg].gamma, w0, i1);
-    out.learning.running[leg] = gamma_stats(tel.legs[leg].gamma, i0, i1);
+    out.learning.final_window[leg] = gamma_stats(tel.legs[leg].gamma1, w0, i1);
+    out.learning.running[leg] = gamma_stats(tel.legs[leg].gamma1, i0, i1);
   }
 
   // ---- the paper's requirements of Experiment 1 ----

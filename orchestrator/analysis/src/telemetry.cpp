@@ -50,7 +50,7 @@ void Telemetry::reserve(std::size_t n) {
   for (auto* v : {&tick, &t, &x, &y, &z, &roll, &pitch, &yaw, &vx}) v->reserve(n);
   running.reserve(n);
   for (auto& l : legs)
-    for (auto* v : {&l.contact, &l.grf, &l.fz, &l.gamma, &l.alive}) v->reserve(n);
+    for (auto* v : {&l.contact, &l.grf, &l.foot_height, &l.gamma1, &l.alive}) v->reserve(n);
 }
 
 Telemetry parse_telemetry_csv(const std::string& text, const std::string& source) {
@@ -103,8 +103,8 @@ Telemetry parse_telemetry_csv(const std::string& text, const std::string& source
     auto& l = tel.legs[static_cast<std::size_t>(leg)];
     numeric.push_back({index.at(leg_column(leg, "contact")), &l.contact});
     numeric.push_back({index.at(leg_column(leg, "grf")), &l.grf});
-    numeric.push_back({index.at(leg_column(leg, "fz")), &l.fz});
-    numeric.push_back({index.at(leg_column(leg, "gamma")), &l.gamma});
+    numeric.push_back({index.at(leg_column(leg, "foot_height")), &l.foot_height});
+    numeric.push_back({index.at(leg_column(leg, "gamma1")), &l.gamma1});
     const auto alive = index.find(leg_column(leg, "alive"));
     if (alive != index.end()) numeric.push_back({alive->second, &l.alive});
   }

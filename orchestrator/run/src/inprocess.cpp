@@ -35,10 +35,10 @@ class DirectTransport : public TickTransport {
       for (std::size_t j = 0; j < 3; ++j) in.q[j] = sensors.legs[i].q[j];
       in.grf = sensors.legs[i].grf;
       in.phase = sensors.held ? RunPhase::kHeld : RunPhase::kRunning;
-      in.reflex_hip2 = reflex_prev_[i].hip2;
-      in.reflex_knee = reflex_prev_[i].knee;
+      in.rfx_hip2 = reflex_prev_[i].hip2;
+      in.rfx_knee = reflex_prev_[i].knee;
       const LegOutput out = legs_[i]->step(in);
-      report_[i] = {out.gamma1, out.o1, out.o2, out.Fe, out.q_cmd, in.reflex_hip2, in.reflex_knee};
+      report_[i] = {out.gamma1, out.o1, out.o2, out.fe, out.q_cmd, in.rfx_hip2, in.rfx_knee};
     }
     ReflexInput ri;
     ri.roll = sensors.body.roll;
@@ -53,7 +53,7 @@ class DirectTransport : public TickTransport {
     for (std::size_t i = 0; i < kLegCount; ++i) {
       if (!legs_[i] || got[i]) continue;
       got[i] = true;
-      for (std::size_t j = 0; j < 3; ++j) set[i].q[j] = report_[i].cmd[j];
+      for (std::size_t j = 0; j < 3; ++j) set[i].q[j] = report_[i].q_cmd[j];
       reports[i] = report_[i];
     }
   }

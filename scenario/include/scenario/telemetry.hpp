@@ -14,11 +14,23 @@
 
 namespace neuroloco {
 
-// What a leg's controller reports with its command.
+// The columns of telemetry.csv, declared once (docs/architecture.md has what each means): the trunk's, then
+// for every leg in kLegNames order its columns prefixed "<L>_", then loop_us. telemetry_header() and
+// append_csv_row() write them in this order; the analysis reads them by these names.
+inline constexpr std::array<const char*, 10> kTrunkColumns{"tick", "t",    "phase", "x",   "y",
+                                                           "z",    "roll", "pitch", "yaw", "vx"};
+inline constexpr std::array<const char*, 17> kLegColumns{
+    "alive", "contact", "grf",    "foot_height", "gamma1",   "o1",       "o2",    "fe",    "q1",
+    "q2",    "q3",      "q_cmd1", "q_cmd2",      "q_cmd3",   "rfx_hip2", "rfx_knee", "energy"};
+inline constexpr const char* kLoopColumn = "loop_us";
+
+// What a leg's controller reports with its command, named as in the circuit (LegOutput) and the paper.
 struct LegReport {
-  double gamma = 0, cpg1 = 0, cpg2 = 0, fe = 0;
-  std::array<double, 3> cmd{};
-  double rfx2 = 0, rfx3 = 0;  // reflex commands used this tick
+  double gamma1 = 0;              // the feedback gain (Eq. 5)
+  double o1 = 0, o2 = 0;          // the CPG's outputs (Eq. 1)
+  double fe = 0;                  // the forward model's expected force F_e (Eq. 4)
+  std::array<double, 3> q_cmd{};  // the joint set points hip1, hip2, knee (rad)
+  double rfx_hip2 = 0, rfx_knee = 0;  // the reflex inputs used this tick (N4, N5 of tick n - 1)
 };
 
 // Where a DDS tick's time goes for one leg (latency.csv; not in telemetry.csv, which must equal the in-process
@@ -29,7 +41,8 @@ struct LegLatency {
 
 struct LegRecord {
   bool alive = false, contact = false;
-  double grf = 0, fz = 0;
+  double grf = 0;
+  double foot_height = 0;  // m: the foot's lowest point above the surface under it
   double energy = 0;  // J since t = 0: the leg's servo work, sum of |tau omega| dt (cost of transport)
   LegReport report;
   std::array<double, 3> q{};

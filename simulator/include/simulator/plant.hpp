@@ -33,7 +33,7 @@ struct LegSensors {
   double energy;          // J since t = 0: the sum over the physics steps of |tau omega| h of the leg's three servos
   double grf;             // vertical ground reaction force on the foot (N, continuous, >= 0 without noise)
   bool contact;           // grf above plant.contact_threshold
-  double foot_clearance;  // the foot's lowest point above the surface under it (m; negative while penetrating)
+  double foot_height;  // the foot's lowest point above the surface under it (m; negative while penetrating)
   double spring;          // foot spring compression (m)
   bool enabled;           // false while the leg is limp
 };

@@ -10,7 +10,7 @@
 //  2. Stance pieces: the debounced stance intervals. A piece starts a STEP (a stance onset) when the swing before
 //     it lasted at least min_swing_s (or the leg was in the air at the drop); a shorter lift-off splits the stance
 //     into pieces without starting a step. A STRIDE runs from one stance onset of the leg to its next.
-//  3. Per stride: period, duty factor (time in stance / period), stance pieces, swing clearance (max L_fz over
+//  3. Per stride: period, duty factor (time in stance / period), stance pieces, swing clearance (max L_foot_height over
 //     the swing that ends the stride). Per leg over the final window (the last window_s of the run): median
 //     stride, median duty factor, median clearance, mean stance pieces per stride, over the complete strides.
 //  4. Relative phase of leg L to RF, one sample per onset of L: (onset_L - previous RF onset) / (the RF stride
@@ -109,7 +109,7 @@ struct StancePiece {
 struct Stride {
   double onset_s, next_onset_s;  // two consecutive stance onsets of the leg
   double period_s, stance_s, duty_factor;
-  double swing_clearance_m;      // max L_fz over the swing that ends the stride
+  double swing_clearance_m;      // max L_foot_height over the swing that ends the stride
   int stance_pieces;             // debounced stance pieces in the stride (1 for a clean step)
 };
 struct LegGait {

@@ -1,7 +1,7 @@
 // A run's telemetry.csv (docs/architecture.md, "A run on disk"), read by header name into columns.
 //
-// The reader needs only the columns the analysis uses (kRequiredPoseColumns and, for every leg,
-// kRequiredLegColumns); it refuses a file that lacks any of them and names every missing one. Other columns
+// The columns are declared once, in scenario/telemetry.hpp. The reader needs only the ones the analysis uses
+// (every trunk column and, for every leg, kRequiredLegColumns); it refuses a file that lacks any of them and names every missing one. Other columns
 // (the neural signals, joint angles, loop_us, anything added later) are kept by name in `extra`, so new
 // columns never break it. Rows are written as a run goes and a run may be killed mid-write: a last line that
 // is not terminated by a newline, or that is short of fields, is ignored and counted (`ignored_trailing_lines`).
@@ -16,18 +16,24 @@
 #include <string>
 #include <vector>
 
+#include "common/legs.hpp"
+#include "scenario/telemetry.hpp"
+
 namespace neuroloco::analysis {
 
-// Legs in the project's order everywhere: right front, right hind, left front, left hind.
-enum Leg : int { RF = 0, RH = 1, LF = 2, LH = 3 };
-inline constexpr int kLegs = 4;
-inline constexpr std::array<const char*, kLegs> kLegNames = {"RF", "RH", "LF", "LH"};
+// Legs in the project's one order (common/legs.hpp): right front, right hind, left front, left hind.
+using neuroloco::kLegNames;
+using neuroloco::Leg;
+using neuroloco::RF;
+using neuroloco::RH;
+using neuroloco::LF;
+using neuroloco::LH;
+inline constexpr int kLegs = kLegCount;
 
-// Columns without a leg prefix that the reader requires.
-inline constexpr std::array<const char*, 10> kRequiredPoseColumns = {"tick", "t",    "phase", "x",   "y",
-                                                                     "z",    "roll", "pitch", "yaw", "vx"};
-// Per-leg columns the reader requires, as suffixes of "<LEG>_".
-inline constexpr std::array<const char*, 4> kRequiredLegColumns = {"contact", "grf", "fz", "gamma"};
+// Columns without a leg prefix that the reader requires: the trunk's.
+inline constexpr const auto& kRequiredPoseColumns = kTrunkColumns;
+// Per-leg columns the reader requires, as suffixes of "<LEG>_" (of kLegColumns).
+inline constexpr std::array<const char*, 4> kRequiredLegColumns = {"contact", "grf", "foot_height", "gamma1"};
 
 // Thrown for a file that cannot be read as telemetry; the message is meant for the user as it is.
 class TelemetryError : public std::runtime_error {
@@ -38,8 +44,8 @@ class TelemetryError : public std::runtime_error {
 struct LegTelemetry {
   std::vector<double> contact;  // L_contact: 0/1 as the simulator flagged it
   std::vector<double> grf;      // L_grf: vertical ground reaction force (N)
-  std::vector<double> fz;       // L_fz: the foot's lowest point above the surface under it (m)
-  std::vector<double> gamma;    // L_gamma: the feedback gain gamma1
+  std::vector<double> foot_height;  // L_foot_height: the foot's lowest point above the surface under it (m)
+  std::vector<double> gamma1;       // L_gamma1: the feedback gain
   std::vector<double> alive;    // L_alive if present, else all 1
 };
 
