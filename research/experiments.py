@@ -29,6 +29,8 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(REPO, "tools"))
+from telemetry import LEGS  # noqa: E402  (the project's one leg order)
 PY = "/usr/bin/python3"
 
 
@@ -74,10 +76,10 @@ def per_seed_table(rows, label_col=None):
         sd = max((num(r[k]) or 0) for k in ("sd_RH", "sd_LF", "sd_LH")) if r.get("sd_RH") else None
         cells = [r["seed"], r["name"] or "-", conv,
                  f"{f(r['ph_RH'])} / {f(r['ph_LF'])} / {f(r['ph_LH'])}", f(sd, "{:.3f}"),
-                 "/".join(f(r[f"duty_{L}"]) for L in ("RF", "RH", "LF", "LH")),
-                 "/".join(f(r[f"clr_{L}"], "{:.0f}") for L in ("RF", "RH", "LF", "LH")),
+                 "/".join(f(r[f"duty_{L}"]) for L in LEGS),
+                 "/".join(f(r[f"clr_{L}"], "{:.0f}") for L in LEGS),
                  f(r["stride_RF"]), f(r["speed"], "{:.3f}"),
-                 "/".join(f(r[f"gam_{L}"], "{:.3f}") for L in ("RF", "RH", "LF", "LH")),
+                 "/".join(f(r[f"gam_{L}"], "{:.3f}") for L in LEGS),
                  f"yes ({f(r['t_fall'], '{:.1f}')} s)" if yes(r["fell"]) else "no"]
         if label_col:
             cells.insert(0, r["label"])

@@ -30,7 +30,8 @@ from concurrent.futures import ThreadPoolExecutor
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
-LEGS = ["RF", "RH", "LF", "LH"]
+sys.path.insert(0, os.path.join(REPO, "tools"))
+from telemetry import LEGS  # noqa: E402  (the project's one leg order)
 BEGIN, END = "<!-- research/locomotion.py: begin -->", "<!-- research/locomotion.py: end -->"
 
 # The targets (docs/locomotion.md): min speed over the last 10 s, per gait.

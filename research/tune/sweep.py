@@ -29,10 +29,9 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 # The orchestrator binary: $TUNE_ORCH if set (a private copy, so a rebuild during a sweep does not break it),
 # else the build's, build/bin/orchestrator.
 sys.path.insert(0, os.path.join(ROOT, "tools"))
-from telemetry import read_telemetry  # noqa: E402  (tools/telemetry.py: the one telemetry reader)
+from telemetry import LEGS, read_telemetry  # noqa: E402  (tools/telemetry.py: the one telemetry reader)
 
 ORCH = os.environ.get("TUNE_ORCH", os.path.join(ROOT, "build", "bin", "orchestrator"))
-LEGS = ["RF", "RH", "LF", "LH"]
 
 
 
