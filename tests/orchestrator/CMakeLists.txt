@@ -27,3 +27,6 @@ endif()
 # The scenario's faults list and base key.
 neuroloco_test(test_scenario SOURCES test_scenario_faults.cpp LIBS neuroloco_scenario)
 target_compile_definitions(test_scenario PRIVATE NEUROLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The orchestrator's run directory, written from a short in-process run.
+neuroloco_test(test_orchestrator SOURCES test_run_dir.cpp LIBS neuroloco_orchestrator)
