@@ -12,7 +12,7 @@ tests/system), one run per seed (a seed N sets seed=N and plant.noise.seed=N):
     CPG phases (cpg_start=random, 24 s: 20 s after the drop);
   - MI from 0.04 to 0.12 in steps of 0.02;
   - is the walk an attractor at all (--only attractor): open loop (fixed gain 0) from patterned CPG starts, and
-    the robot walked in the issue's walk (cpg_start=ds_walk, 4 s open loop after the drop, 26 s runs) before a
+    the robot walked in the paper's walk (cpg_start=ds_walk, 4 s open loop after the drop, 26 s runs) before a
     fixed gain from 0 to 0.2, or the learner, comes on.
 Experiment 2 (scenarios/obstacle.yaml): each seed with and without the reflexes (reflex.enabled=false), and the
 figures of seed 1 side by side (tools/report.py).

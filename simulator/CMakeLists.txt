@@ -1,5 +1,5 @@
 # The plant: the quadruped of robots/*.urdf in Simbody. A library with a plain API (no DDS); the
-# simulator process (DDS shell, later) links it. Benchmarks land in build/bin/.
+# tick loop and the simulator process are built on it. Benchmarks land in build/bin/.
 find_package(Simbody REQUIRED)
 find_package(urdfdom REQUIRED PATHS /usr/lib/x86_64-linux-gnu/urdfdom/cmake)
 

@@ -1,5 +1,5 @@
 // The plant: the quadruped of robots/*.urdf in Simbody, stepped one control period at a time.
-// No DDS here: the simulator process (later) and in-process runs wrap this API.
+// No DDS here: the tick loop (tick_loop.hpp) steps it, for the simulator process and the in-process run.
 //
 //   Plant plant(urdf, plant_params, terrain_params, 60.0, 1.0);   // held in the air until t = 1 s
 //   PlantSensors s = plant.sensors();
