@@ -1,7 +1,8 @@
 # The paper's first experiment (Fig. 5): self-organised locomotion on flat ground. The robot is held in the
 # air with all four CPGs in phase until hold_until, then dropped; from the drop the ground-force feedback and
 # its dual-rate adaptation are on. Every key not given here takes its declared default (see scenario.yaml in a
-# run directory for the full resolved set, or `orchestrator run --help`). Tuned values: docs/tuning.md.
+# run directory for the full resolved set, or `orchestrator run --help`).
+# Tuned values: docs/tuning.md, "How the defaults were found and what they are".
 name: flat
 duration: 20.0
 control_rate: 60.0

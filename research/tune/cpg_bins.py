@@ -6,7 +6,7 @@
 Per bin (in the CPG's direction of travel: the angle decreases): share of ticks in contact, mean GRF (N),
 hip2 and knee commands (rad), knee angle, foot height (mm), knee reflex input, and the CPG's mean angular speed
 (deg/tick; near 0 where a loaded oscillator stalls). Shows where in the cycle the stance, the stall, the
-hip's sweep and the knee's lift fall (docs/tuning.md, round 2).
+hip's sweep and the knee's lift fall (docs/tuning.md, "The loaded CPG stalls at the front of the stroke").
 """
 import argparse
 import os
