@@ -12,3 +12,6 @@ controller:
   MI: 0.1461            # 0.60 s stride (1.7 Hz)
   beta: 0.747           # the hip2 ramp rises (forward swing) over a quarter of the cycle
   v: 0.1156             # VRN input: the hip2 and knee amplitude
+  # Stand while held, then from standing to the full stride over 1 s after the drop: started at full stride,
+  # one landing phase in ten lurched to 1.2 m/s in its first strides and rolled over (docs/locomotion.md).
+  start_ramp_steps: 60

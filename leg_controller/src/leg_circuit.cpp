@@ -42,6 +42,7 @@ void LegCircuit::reset() {
   F_ = 0;
   rejected_ = 0;
   running_steps_ = 0;
+  ramp_steps_ = 0;
 }
 
 LegOutput LegCircuit::step(const LegInput& in) {
@@ -70,8 +71,14 @@ LegOutput LegCircuit::step(const LegInput& in) {
   // Discrete-time network: each layer's outputs at n+1 come from the outputs of the layer below at n, so the
   // layers are updated from the last one back to the first.
   mn_.step(vrn_hip2_.output(), vrn_knee_.output(), rfx_hip2, rfx_knee);  // Eq. 3
-  vrn_hip2_.step(psn_.hip2_signal(), p_.v);
-  vrn_knee_.step(psn_.knee_signal(), p_.v);
+  // The imposed mode's start from standing: v held at 0 until the drop, then raised over start_ramp_steps.
+  double v = p_.v;
+  if (imposed_ && p_.start_ramp_steps > 0) {
+    if (in.phase == RunPhase::kRunning && ramp_steps_ < p_.start_ramp_steps) ++ramp_steps_;
+    v *= ramp_steps_ / p_.start_ramp_steps;
+  }
+  vrn_hip2_.step(psn_.hip2_signal(), v);
+  vrn_knee_.step(psn_.knee_signal(), v);
   psn_.step(pcpg_.out1(), pcpg_.out2(), p_.d);
   pcpg_.step(cpg_.o1(), cpg_.o2());  // Eq. 2
   cpg_.step(g1, g2, F_);             // Eq. 1

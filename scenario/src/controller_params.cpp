@@ -33,7 +33,7 @@ const ParamTable<ControllerParams>& controller_param_table() {
           // Eq. 3 has unit weights from the VRNs. A negative weight inverts that joint's CPG-driven signal: with
           // d = 1 and w_mn_knee = -1 the hip2/knee pattern is the d = 0 pattern turned a quarter cycle earlier
           // against the CPG, so that the stance stall of a loaded CPG falls at the end of the push instead of at
-          // its start (docs/tuning.md, round 2).
+          // its start (docs/tuning.md, "The rotated motor pattern").
           {"w_mn_hip2", &P::w_mn_hip2, 1.0, -2.0, 2.0, "1", "weight from the hip2 VRN to the hip2 motor neuron"},
           {"w_mn_knee", &P::w_mn_knee, 1.0, -2.0, 2.0, "1", "weight from the knee VRN to the knee motor neuron"},
           // Sensory feedback
@@ -58,6 +58,10 @@ const ParamTable<ControllerParams>& controller_param_table() {
            "after the drop the CPGs first run this many ticks open loop (no feedback, no learning): a start pattern "
            "(cpg_start) is then walked, not scrambled by the landing, when the feedback comes on (0: the paper's)"},
           {"fixed_gamma", &P::fixed_gamma, 0.15, 0.0, 2.0, "1", "gamma1 when learning is off"},
+          {"start_ramp_steps", &P::start_ramp_steps, 0, 0, 1e6, "ticks",
+           "imposed mode only: the robot stands while held (v = 0) and after the drop the VRN input rises linearly "
+           "from 0 to v over this many ticks, so the gait starts from standing (0: v throughout, legs swinging in "
+           "the air while held)"},
       },
       [](const P& p) {
         // Eq. 5 requires a slow learner that retains more and learns less than the fast one.

@@ -91,6 +91,44 @@ TEST(LegCircuit, ImposedModeIgnoresTheGroundForceAfterTheDrop) {
   EXPECT_TRUE(paper_departs);
 }
 
+// The imposed mode's start ramp: while held the legs stand still (v = 0), and after the drop the joint swing
+// grows over start_ramp_steps ticks to the full stride of a circuit without the ramp.
+TEST(LegCircuit, ImposedStartRampStandsWhileHeldThenGrowsToTheFullStride) {
+  ControllerParams p = kP;
+  p.mode = "imposed";
+  ControllerParams ramped = p;
+  ramped.start_ramp_steps = 60;
+  LegCircuit full(p, kMap), ramp(ramped, kMap);
+  LegInput held, running;
+  running.phase = RunPhase::kRunning;
+  std::array<double, 3> first{};
+  double held_motion = 0;
+  for (int n = 0; n < 120; ++n) {
+    const LegOutput a = ramp.step(held);
+    full.step(held);
+    if (n == 20) first = a.q_cmd;
+    if (n > 20) held_motion = std::max(held_motion, std::abs(a.q_cmd[1] - first[1]) + std::abs(a.q_cmd[2] - first[2]));
+  }
+  EXPECT_LT(held_motion, 1e-9);  // standing
+  // The hip2 swing, peak to peak, over a window of the ramp and after it.
+  auto swing = [&](int ticks, LegCircuit& c) {
+    double lo = 1e9, hi = -1e9;
+    for (int n = 0; n < ticks; ++n) {
+      const double q = c.step(running).q_cmd[1];
+      lo = std::min(lo, q);
+      hi = std::max(hi, q);
+    }
+    return hi - lo;
+  };
+  const double early = swing(20, ramp);  // ticks 1-20 of the ramp: a third of v at most
+  swing(180, ramp);                      // the rest of the ramp, and beyond
+  swing(200, full);                      // as many running ticks
+  const double after = swing(120, ramp), reference = swing(120, full);
+  EXPECT_GT(after, 0.1);
+  EXPECT_NEAR(after, reference, 1e-6);
+  EXPECT_LT(early, 0.5 * after);
+}
+
 // While held, no feedback reaches the CPG and nothing is learned, whatever the foot feels.
 TEST(LegCircuit, HeldPhaseHasNoFeedbackAndNoLearning) {
   LegCircuit loaded(kP, kMap), free(kP, kMap);

@@ -73,6 +73,7 @@ class LegCircuit {
   double F_ = 0;
   std::uint32_t rejected_ = 0;
   double running_steps_ = 0;  // ticks since the drop, counted up to walk_in_steps
+  double ramp_steps_ = 0;     // ticks since the drop, counted up to start_ramp_steps (imposed mode)
 };
 
 }  // namespace neuroloco
