@@ -29,6 +29,7 @@ msg::TelemetryRow to_msg(const TelemetryRecord& r, std::uint64_t run) {
     for (std::size_t j = 0; j < 3; ++j) {
       t.q()[j] = l.q[j];
       t.q_cmd()[j] = l.report.q_cmd[j];
+      t.foot()[j] = l.foot[j];
     }
     t.rfx_hip2(l.report.rfx_hip2);
     t.rfx_knee(l.report.rfx_knee);
@@ -67,6 +68,7 @@ TelemetryRecord from_msg(const msg::TelemetryRow& m) {
     for (std::size_t j = 0; j < 3; ++j) {
       l.q[j] = t.q()[j];
       l.report.q_cmd[j] = t.q_cmd()[j];
+      l.foot[j] = t.foot()[j];
     }
     l.report.rfx_hip2 = t.rfx_hip2();
     l.report.rfx_knee = t.rfx_knee();

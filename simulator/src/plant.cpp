@@ -396,11 +396,14 @@ PlantSensors Plant::sensors() const {
     s.contact = f.grf[l] > m.p.contact_threshold;
     s.spring = m.has_spring[l] ? q[m.spring_q[l]] : 0;
     s.foot_height = 1e9;
+    bool placed = false;  // s.foot is the centre of the leg's first sphere
     for (const auto& sp : f.spheres)
-      if (sp.leg == leg)
-        s.foot_height = std::min(
-            s.foot_height, clearance(sm.matter.getMobilizedBody(sp.body).getBodyTransform(m.state) * sp.center_B,
-                                        sp.r, f.terrain));
+      if (sp.leg == leg) {
+        const Vec3 c = sm.matter.getMobilizedBody(sp.body).getBodyTransform(m.state) * sp.center_B;
+        s.foot_height = std::min(s.foot_height, clearance(c, sp.r, f.terrain));
+        if (!placed) s.foot[0] = c[0], s.foot[1] = c[1], s.foot[2] = c[2];
+        placed = true;
+      }
   }
   const MobilizedBody& base = sm.matter.getMobilizedBody(sm.root);
   const Transform& X = base.getBodyTransform(m.state);

@@ -27,7 +27,10 @@ TelemetryRecord make_record(long tick, const sim::PlantSensors& s, const std::ar
     l.foot_height = ls.foot_height;
     l.energy = ls.energy;
     l.report = reports[i];
-    for (std::size_t j = 0; j < 3; ++j) l.q[j] = ls.q[j];
+    for (std::size_t j = 0; j < 3; ++j) {
+      l.q[j] = ls.q[j];
+      l.foot[j] = ls.foot[j];
+    }
   }
   r.loop_us = loop_us;
   return r;

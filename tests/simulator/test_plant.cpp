@@ -180,6 +180,53 @@ TEST(Plant, HeldPhaseThenLandsAndSettles) {
   EXPECT_FALSE(s.body.trunk_contact);
 }
 
+// The foot's world position (LegSensors::foot, telemetry L_foot_x/y/z) is the centre of its contact sphere: the
+// URDF's chain written out by hand (hip1 about -x on the right legs and +x on the left, hip2 and knee about -y,
+// thigh 200 mm, calf 275 mm to the sphere), placed by the trunk's recorded pose (ZYX), while the legs swing in
+// the air and after the robot has landed and rocks; on flat ground its height is the clearance plus the radius.
+TEST(Plant, ReportsEachFootsSphereCentreInTheWorld) {
+  const PlantParams p = defaults();
+  Plant plant(kRobot, p, flat(), 60, 0.5);
+  auto expected = [](const PlantSensors& s, int leg) {
+    const LegSensors& l = s.legs[static_cast<std::size_t>(leg)];
+    const double fore = (leg == 0 || leg == 2) ? 1 : -1, left = leg >= 2 ? 1 : -1;
+    const double q1 = left * l.q[0], q2 = l.q[1], q23 = l.q[1] + l.q[2];
+    // In the hip1 joint's frame: the sagittal chain, then the abduction about x.
+    const double sx = 0.2 * std::sin(q2) + 0.275 * std::sin(q23), sz = -(0.2 * std::cos(q2) + 0.275 * std::cos(q23));
+    const double sy = left * 0.037;
+    const double h[3] = {fore * 0.219 + sx, left * 0.0875 + sy * std::cos(q1) - sz * std::sin(q1),
+                         sy * std::sin(q1) + sz * std::cos(q1)};
+    // Trunk to world: R = Rz(yaw) Ry(pitch) Rx(roll).
+    const double cr = std::cos(s.body.roll), sr = std::sin(s.body.roll), cp = std::cos(s.body.pitch),
+                 sp = std::sin(s.body.pitch), cy = std::cos(s.body.yaw), sy2 = std::sin(s.body.yaw);
+    const double R[3][3] = {{cy * cp, cy * sp * sr - sy2 * cr, cy * sp * cr + sy2 * sr},
+                            {sy2 * cp, sy2 * sp * sr + cy * cr, sy2 * sp * cr - cy * sr},
+                            {-sp, cp * sr, cp * cr}};
+    std::array<double, 3> w{s.body.x, s.body.y, s.body.z};
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) w[static_cast<std::size_t>(i)] += R[i][k] * h[k];
+    return w;
+  };
+  std::array<LegSetPoint, kLegs> set = pose(p);
+  int checked = 0;
+  for (int k = 0; k < 3 * 60; ++k) {
+    for (std::size_t leg = 0; leg < set.size(); ++leg) {
+      set[leg].q[0] = p.initial_hip1 + 0.15 * std::sin(0.2 * k + static_cast<double>(leg));
+      set[leg].q[1] = p.initial_hip2 + 0.3 * std::sin(0.3 * k + static_cast<double>(leg));
+    }
+    const PlantSensors s = plant.step(set);
+    for (int leg = 0; leg < kLegs; ++leg) {
+      const LegSensors& l = s.legs[static_cast<std::size_t>(leg)];
+      const std::array<double, 3> w = expected(s, leg);
+      for (int i = 0; i < 3; ++i) ASSERT_NEAR(l.foot[i], w[static_cast<std::size_t>(i)], 1e-9) << "t " << s.t;
+      EXPECT_NEAR(l.foot_height, l.foot[2] - 0.026, 1e-12);
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 3 * 60 * kLegs);
+  EXPECT_FALSE(plant.sensors().held);  // the last ticks were on the ground
+}
+
 TEST(Plant, FeetOnTheBoxCarryLoadAndDoNotSinkThrough) {
   // Dropped from the held phase onto a 92 mm box under all four feet: the feet land on the top face, carry the
   // weight, and stay on it (they do not sink through).

@@ -34,6 +34,7 @@ struct LegSensors {
   double grf;             // vertical ground reaction force on the foot (N, continuous, >= 0 without noise)
   bool contact;           // grf above plant.contact_threshold
   double foot_height;  // the foot's lowest point above the surface under it (m; negative while penetrating)
+  double foot[3];      // the centre of the foot's contact sphere in the world (m; the first sphere of <leg>_foot)
   double spring;          // foot spring compression (m)
   bool enabled;           // false while the leg is limp
 };
