@@ -24,7 +24,6 @@ import os
 import shutil
 import subprocess
 import sys
-import xml.etree.ElementTree as ET
 
 import matplotlib
 
@@ -32,9 +31,9 @@ matplotlib.use("Agg")
 import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-import yaml  # noqa: E402
 
 import telemetry  # noqa: E402  (tools/telemetry.py: the one telemetry reader)
+from robot import RobotError, read_robot, scenario_robot  # noqa: E402
 
 LEGS = telemetry.LEGS
 PHASE_LEGS = ["RH", "LF", "LH"]
@@ -291,44 +290,18 @@ OBSTACLE_HEADER = ("| stage | t (s) | dx (m) | roll mean +- std (max abs) | pitc
                    "| trunk z (m) |", "|---|---|---|---|---|---|---|")
 
 
-def scenario_robot(run_dir):
-    """The URDF path of the run's scenario.yaml (top-level key robot), or None."""
-    p = os.path.join(run_dir, "scenario.yaml")
-    if not os.path.exists(p):
-        return None
-    try:
-        with open(p) as f:
-            doc = yaml.safe_load(f)
-    except yaml.YAMLError:
-        return None
-    return doc.get("robot") if isinstance(doc, dict) else None
-
-
-def origin_z(e):
-    o = e.find("origin")
-    return abs(float(o.get("xyz", "0 0 0").split()[2])) if o is not None else 0.0
-
-
 def link_lengths(run_dir):
-    """(L1, L2, note) of the run's robot: L1 = |z| of joint RF_knee's origin; L2 = the |z| of the joint origins from
-    the knee's child down to the link with a collision sphere (plus that sphere's own origin, 0 in laikago_like).
-    DEFAULT_LINKS when the URDF cannot be read."""
+    """(L1, L2, note) of the run's robot: L1 = |z| of joint RF_knee's origin; L2 = the |z| of the joint origins from the
+    knee down to RF_foot, plus its sphere's own origin (0 in laikago_like). DEFAULT_LINKS when the URDF cannot be
+    read."""
     urdf = scenario_robot(run_dir)
     try:
-        root = ET.parse(urdf).getroot()
-        joints = root.findall("joint")
-        links = {link.get("name"): link for link in root.findall("link")}
-        knee = next(j for j in joints if j.get("name") == "RF_knee")
-        link, l2 = knee.find("child").get("link"), 0.0
-        for _ in range(len(joints)):
-            spheres = [c for c in links[link].findall("collision") if c.find("geometry/sphere") is not None]
-            if spheres:
-                return origin_z(knee), l2 + origin_z(spheres[0]), f"from {os.path.basename(urdf)}"
-            j = next(j for j in joints if j.find("parent").get("link") == link)
-            l2, link = l2 + origin_z(j), j.find("child").get("link")
-    except (TypeError, OSError, ValueError, LookupError, AttributeError, StopIteration, ET.ParseError):
-        pass
-    return DEFAULT_LINKS + (f"(DEFAULTS: URDF not read, {urdf or 'no robot in scenario.yaml'})",)
+        leg = read_robot(urdf)["legs"]["RF"]
+    except RobotError:
+        return DEFAULT_LINKS + (f"(DEFAULTS: URDF not read, {urdf or 'no robot in scenario.yaml'})",)
+    knee = next(k for k, j in enumerate(leg["chain"]) if j["q"] == 2)
+    l2 = sum(abs(j["xyz"][2]) for j in leg["chain"][knee + 1:]) + abs(leg["foot"]["xyz"][2])
+    return abs(leg["chain"][knee]["xyz"][2]), l2, f"from {os.path.basename(urdf)}"
 
 
 def foot_xz(q1, q2, q3, l1, l2):
