@@ -20,7 +20,7 @@ ENV DEBIAN_FRONTEND=noninteractive \
 
 # The dependencies first, from the project's own list: this layer is rebuilt only when setup.sh changes.
 COPY scripts/setup.sh /src/scripts/setup.sh
-RUN bash /src/scripts/setup.sh && rm -rf /var/lib/apt/lists/*
+RUN NEUROLOCO_NO_BROWSER=1 bash /src/scripts/setup.sh && rm -rf /var/lib/apt/lists/*
 
 COPY . /src
 WORKDIR /src

@@ -124,7 +124,11 @@ int run_command(const RunOptions& o) {
     progress.done();
     rd.finish(outcome);
     if (!o.quiet) std::cout << "orchestrator: run directory " << dir << "\n";
-    if (o.report) rd.draw_figures(bin_dir().string());
+    if (o.report) {
+      rd.draw_figures(bin_dir().string());
+      const fs::path page = fs::path(dir) / "replay.html";
+      if (!o.quiet && fs::exists(page)) std::cout << "orchestrator: 3-D replay " << fs::absolute(page).string() << "\n";
+    }
     if (!outcome.completed) {
       std::cerr << "orchestrator: the run did not complete: " << outcome.failure << "\n";
       return 1;
@@ -211,12 +215,13 @@ int bench_rate(double duration, double start, int steps, bool load) {
   return 0;
 }
 
-// `orchestrator report RUN_DIR...`: the figures and one-page report of runs (tools/report.py, which redoes the
-// analysis with analyze_run when it is missing or stale).
-int report_command(const std::vector<std::string>& dirs, const std::string& out) {
+// `orchestrator report RUN_DIR...`: the figures, one-page report and 3-D replay page of runs (tools/report.py, which
+// redoes the analysis with analyze_run when it is missing or stale); with video, each page rendered to an MP4 too.
+int report_command(const std::vector<std::string>& dirs, const std::string& out, bool video) {
   const fs::path script = fs::path(NEUROLOCO_SOURCE_DIR) / "tools" / "report.py";
   std::vector<std::string> argv{"/usr/bin/python3", script.string(), "--analyzer", (bin_dir() / "analyze_run").string()};
   if (!out.empty()) argv.insert(argv.end(), {"--out", out});
+  if (video) argv.push_back("--video");
   argv.insert(argv.end(), dirs.begin(), dirs.end());
   std::vector<char*> a;
   for (auto& s : argv) a.push_back(s.data());
@@ -262,6 +267,9 @@ int main(int argc, char** argv) {
                                               "(several runs: also side by side)");
   report->add_option("run_dirs", report_dirs, "run directories")->required()->check(CLI::ExistingDirectory);
   report->add_option("--out", report_out, "where the side-by-side figures of several runs go (default: the first)");
+  bool report_video = false;
+  report->add_flag("--video", report_video,
+                   "also render each replay page to replay.mp4 (headless chromium and ffmpeg; docs/replay.md)");
   auto* bench = app.add_subcommand("bench", "benchmarks of the middleware's part");
   bench->require_subcommand(1);
   BenchOptions b;
@@ -296,7 +304,7 @@ int main(int argc, char** argv) {
     }
   }
   if (run->parsed()) return run_command(o);
-  if (report->parsed()) return report_command(report_dirs, report_out);
+  if (report->parsed()) return report_command(report_dirs, report_out, report_video);
   if (echo->parsed()) return bench_echo(echo_domain, echo_transport);
   if (rate->parsed()) return bench_rate(rate_duration, rate_start, rate_steps, rate_load);
   if (latency->parsed()) {

@@ -11,8 +11,12 @@ packages=(
   libgtest-dev                                               # tests
   libyaml-cpp-dev libcli11-dev                               # scenario files, command lines
   python3 python3-matplotlib python3-numpy python3-yaml      # analysis and figures
+  libjs-three                                                # three.js, inlined into the 3-D replay page
   valgrind                                                   # instruction counts (callgrind)
 )
+# The replay page's tests and its video: a headless browser and an encoder. NEUROLOCO_NO_BROWSER=1 leaves them
+# out (docker/Dockerfile: the image runs experiments, and writes the pages without them).
+if [ "${NEUROLOCO_NO_BROWSER:-0}" != 1 ]; then packages+=(chromium python3-websocket ffmpeg); fi
 
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi

@@ -12,6 +12,10 @@ telemetry columns L_q1..3, L_q_cmd1..3 and y, yaw: without them (older runs) the
 several runs it also draws the same quantities side by side (compare.png) and overlaid (compare_overlay.png), with
 compare.md, into --out (default: the first run's directory).
 
+Each run also gets RUN_DIR/replay.html, its 3-D replay (tools/replay.py, docs/replay.md), and several runs one
+replay.html of them all in --out; a run without the page's data (an older telemetry, no robot in scenario.yaml)
+gets its figures and a note instead. --video renders each page to an MP4 beside it (headless chromium, ffmpeg).
+
 The gait figures come from the C++ analysis (analyze_run writes summary.json, stance.csv and gait_phases.csv);
 when those are missing or older than telemetry.csv this script runs analyze_run first. Run it with Debian's
 /usr/bin/python3 (matplotlib and numpy from Debian).
@@ -32,6 +36,7 @@ import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+import replay  # noqa: E402  (tools/replay.py: the 3-D replay page)
 import telemetry  # noqa: E402  (tools/telemetry.py: the one telemetry reader)
 from robot import RobotError, read_robot, scenario_robot  # noqa: E402
 
@@ -42,7 +47,7 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 FIGURES = ["gait_diagram", "gamma", "relative_phase", "attitude", "displacement"]
 JOINT_COLUMNS = [f"{leg}_{c}{j}" for leg in LEGS for c in ("q", "q_cmd") for j in (1, 2, 3)]
 HEADING_COLUMNS = ["y", "yaw"]
-OPTIONAL_COLUMNS = HEADING_COLUMNS + JOINT_COLUMNS
+OPTIONAL_COLUMNS = list(dict.fromkeys(HEADING_COLUMNS + JOINT_COLUMNS + replay.COLUMNS + replay.OPTIONAL))
 DEFAULT_LINKS = (0.200, 0.275)  # thigh, calf (knee to foot-sphere centre), m: laikago_like.urdf
 
 
@@ -117,6 +122,7 @@ class Run:
                 self.summary = json.load(f)
         self.stance = self._stance()
         self.phases = read_csv_rows(os.path.join(run_dir, "gait_phases.csv")) or []
+        self.events = read_csv_rows(os.path.join(run_dir, "events.csv")) or []
         t, running = self.tel["t"], self.tel["phase"]
         self.drop = float(t[running][0]) if running.any() else None
 
@@ -605,10 +611,36 @@ def summary_tables(run):
     return out
 
 
-def write_report(run, figs):
+def replay_of(run):
+    """The replay page's data of a run (tools/replay.py), or None with the reason (also on stderr)."""
+    try:
+        return replay.run_data(run), None
+    except replay.ReplayError as e:
+        print(f"report: {run.name}: no 3-D replay: {e}", file=sys.stderr)
+        return None, str(e)
+
+
+def write_replay(datas, path, title):
+    """replay.html of the runs' data at path; (path, None), or (None, why not)."""
+    try:
+        return replay.write_page(path, datas, title), None
+    except replay.ReplayError as e:
+        print(f"report: no 3-D replay: {e}", file=sys.stderr)
+        return None, str(e)
+
+
+def replay_line(page, note, base):
+    if page:
+        return (f"3-D replay: [{os.path.relpath(page, base)}]({os.path.relpath(page, base)}) (open it in a browser; "
+                "docs/replay.md).")
+    return f"No 3-D replay page: {note}."
+
+
+def write_report(run, figs, replay_note):
     lines = [f"# Run {run.name}", "",
              f"{title(run)}. Drop at {fmt(run.drop, '{:.2f}')} s; figures from `telemetry.csv`, gait figures from "
              f"`summary.json` (analyze_run; definitions in docs/analysis.md).", ""]
+    lines += [replay_note, ""]
     lines += summary_tables(run)
     lines.append("")
     captions = {"gait_diagram": "Gait diagram (stance black)", "gait_diagram_last5": "Gait diagram, last 5 s",
@@ -625,8 +657,8 @@ def write_report(run, figs):
     return path
 
 
-def write_compare_report(runs, paths, out_dir):
-    lines = ["# Runs side by side", "",
+def write_compare_report(runs, paths, out_dir, replay_note):
+    lines = ["# Runs side by side", "", replay_note, "",
              "| run | gait | converged after drop (s) | LF-RF | LH-RH | speed (m/s) | distance (m) | max roll | "
              "max pitch | fell |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in runs:
@@ -659,21 +691,42 @@ def main():
     ap.add_argument("--out", help="directory for the side-by-side figures (default: the first run's directory)")
     ap.add_argument("--analyzer", help="path of analyze_run (default: the repo's build/bin, then PATH)")
     ap.add_argument("--check", action="store_true", help="fail unless every figure was written and is non-empty")
+    ap.add_argument("--video", action="store_true",
+                    help="also render each replay page to an MP4 beside it (headless chromium and ffmpeg)")
     a = ap.parse_args()
 
     runs = [Run(d, a.analyzer) for d in a.runs]
-    written = []
+    written, datas, pages = [], [], []
     for run in runs:
         figs = draw_run(run)
         written += list(figs.values())
-        written.append(write_report(run, figs))
+        data, note = replay_of(run)
+        page = None
+        if data:
+            datas.append(data)
+            page, note = write_replay([data], os.path.join(run.dir, "replay.html"), f"Replay of {run.name}")
+        written += [p for p in (page, write_report(run, figs, replay_line(page, note, run.dir))) if p]
         print(f"{run.dir}: {title(run)}; wrote {os.path.join(run.dir, 'report.md')} and figures/")
+        if page:
+            pages.append(page)
+            print(f"{run.dir}: 3-D replay {os.path.abspath(page)}")
     if len(runs) > 1:
         out_dir = a.out or runs[0].dir
         paths = draw_compare(runs, os.path.join(out_dir, "figures"))
         written += list(paths.values())
-        written.append(write_compare_report(runs, paths, out_dir))
+        page, note = (write_replay(datas, os.path.join(out_dir, "replay.html"), "Replay of " + ", ".join(
+            d["name"] for d in datas)) if len(datas) > 1 else (None, "fewer than two of the runs have its data"))
+        written.append(write_compare_report(runs, paths, out_dir, replay_line(page, note, out_dir)))
+        written += [page] if page else []
         print(f"side by side: {os.path.join(out_dir, 'compare.md')}")
+        if page:
+            pages.append(page)
+            print(f"side by side: 3-D replay {os.path.abspath(page)}")
+    for page in pages if a.video else []:
+        try:
+            print(f"video: {replay.render_video(page, os.path.splitext(page)[0] + '.mp4')}")
+        except replay.ReplayError as e:
+            print(f"report: no video of {page}: {e}", file=sys.stderr)
     if a.check:
         bad = [p for p in written if not os.path.exists(p) or os.path.getsize(p) == 0]
         if bad:
