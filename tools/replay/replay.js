@@ -300,9 +300,9 @@
   }
 
   // A renderer on the CPU (SwiftShader, llvmpipe: headless browsers, machines without a GPU) makes an antialiased
-  // context in about 0.7 s, and draws it slowly: the page does without antialiasing there.
+  // context in about 0.7 s, and draws shadows at half the frame rate: the page does without both there.
   function softwareGL() {
-    const gl = document.createElement("canvas").getContext("webgl");
+    const gl = document.createElement("canvas").getContext("webgl", { antialias: false });  // a cheap one
     const info = gl && gl.getExtension("WEBGL_debug_renderer_info");
     const name = info ? String(gl.getParameter(info.UNMASKED_RENDERER_WEBGL)) : "";
     const lose = gl && gl.getExtension("WEBGL_lose_context");
@@ -311,9 +311,10 @@
   }
 
   function buildScene() {
-    renderer = new THREE.WebGLRenderer({ antialias: !softwareGL() });
+    const software = softwareGL();
+    renderer = new THREE.WebGLRenderer({ antialias: !software });
     renderer.setPixelRatio(window.devicePixelRatio || 1);
-    renderer.shadowMap.enabled = true;
+    renderer.shadowMap.enabled = !software;
     view.insertBefore(renderer.domElement, view.firstChild);
     scene = new THREE.Scene();
     scene.background = new THREE.Color(0xdde5ec);
