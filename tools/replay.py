@@ -1,3 +1,4 @@
+#!/usr/bin/python3
 """The 3-D replay page of runs (docs/replay.md): RUN_DIR/replay.html, written by tools/report.py with the figures.
 
 One self-contained HTML file that opens from file:// with no server and no network: Debian's three.js (libjs-three,
@@ -169,3 +170,40 @@ def render_video(page, out, fps=30, width=1280, height=720):
         raise ReplayError(f"ffmpeg failed ({enc.returncode}) on {out}")
     os.replace(out + ".tmp.mp4", out)
     return out
+
+
+def screenshot(page, t, out, width=1280, height=720):
+    """A PNG of a replay page at time t (the camera following the trunk), through headless chromium."""
+    from replay_browser import BrowserError, Chromium
+
+    try:
+        with Chromium(width, height) as browser:
+            browser.open(page)
+            browser.evaluate(f"replay.setTime({float(t)})")
+            with open(out, "wb") as f:
+                f.write(browser.screenshot())
+            if browser.errors:
+                raise ReplayError(f"{page}: " + "; ".join(browser.errors))
+    except BrowserError as e:
+        raise ReplayError(f"{page}: {e}") from None
+    return out
+
+
+def main():
+    import argparse
+    import sys
+
+    ap = argparse.ArgumentParser(description="A picture of a replay page at a time (the docs' figures); the pages "
+                                             "themselves are written by tools/report.py.")
+    ap.add_argument("page", help="a replay.html")
+    ap.add_argument("--at", type=float, required=True, help="the run's time (s)")
+    ap.add_argument("--png", required=True, help="the picture to write")
+    a = ap.parse_args()
+    try:
+        print(screenshot(a.page, a.at, a.png))
+    except ReplayError as e:
+        sys.exit(f"replay: {e}")
+
+
+if __name__ == "__main__":
+    main()
