@@ -34,6 +34,7 @@ RUNS = {  # name: scenario and settings (the README's three runs; flat made 60 s
     "obstacle": ("scenarios/obstacle.yaml", []),
     "flat": ("scenarios/flat.yaml", ["--set", "duration=60"]),
     "fault": ("scenarios/fault_leg.yaml", ["--set", "duration=20"]),
+    "short": ("scenarios/flat.yaml", ["--set", "duration=3", "--set", "hold_until=1"]),  # for the video
 }
 RUNS_DIR = None
 
@@ -239,6 +240,35 @@ class Compare(Page):
         over = b.evaluate("replay.robotBox(10, 1)")
         self.assertNotEqual(side, over)  # side by side, the second run is drawn beside the first
         self.assertEqual(b.errors, [])
+
+
+class Video(unittest.TestCase):
+    def report(self, env=None):
+        tmp = tempfile.mkdtemp(prefix="replay-video-")
+        self.addCleanup(shutil.rmtree, tmp, True)
+        d = os.path.join(tmp, "short")
+        shutil.copytree(run_dir("short"), d)
+        r = subprocess.run(["/usr/bin/python3", os.path.join(REPO, "tools", "report.py"), d, "--video"],
+                           capture_output=True, text=True, env=env)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return d, r
+
+    def test_report_video_renders_the_page_to_an_mp4_of_every_frame(self):
+        d, _ = self.report()
+        probe = subprocess.run(["ffprobe", "-v", "error", "-select_streams", "v", "-count_frames", "-show_entries",
+                                "stream=width,height,nb_read_frames,r_frame_rate", "-of", "csv=p=0",
+                                os.path.join(d, "replay.mp4")], capture_output=True, text=True, check=True)
+        width, height, rate, frames = probe.stdout.strip().split(",")
+        end = float(telemetry(d, ["t"])["t"][-1])
+        self.assertEqual((int(width), int(height), rate), (1280, 720, "30/1"))
+        self.assertEqual(int(frames), int(end * 30) + 1)  # t = 0, 1/30, ... up to the last sample
+
+    def test_without_ffmpeg_the_report_says_so_and_writes_the_rest(self):
+        d, r = self.report(env=dict(os.environ, PATH="/nonexistent"))
+        self.assertIn("no video", r.stderr)
+        self.assertIn("ffmpeg is not installed", r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(d, "replay.mp4")))
+        self.assertTrue(os.path.exists(os.path.join(d, "replay.html")))
 
 
 class WithoutData(unittest.TestCase):
