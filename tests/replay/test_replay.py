@@ -2,7 +2,7 @@
 """The 3-D replay page (tools/replay.py, docs/replay.md) in Debian's headless Chromium, on runs of the README's
 scenarios made in-process by the orchestrator (which writes each run's replay.html with its figures).
 
-  test_replay.py --make-runs DIR --orchestrator EXE   the runs: obstacle (44 s), flat (60 s), fault (20 s)
+  test_replay.py --make-runs DIR --orchestrator EXE   the runs: obstacle (44 s), flat (60 s), fault (20 s), short
   test_replay.py --runs DIR [Case.test_name ...]      the tests on them (unittest)
 
 Exit status 77 (ctest's skip) where chromium or python3-websocket is missing. Every wait is on the page (its load
@@ -236,9 +236,12 @@ class Compare(Page):
         f = b.evaluate(f"replay.footPositions({tel['t'][k]}, 1)")["LH"]
         np.testing.assert_allclose(f, [tel[f"LH_foot_{a}"][k] for a in "xyz"], atol=1e-3)
         side = b.evaluate("replay.robotBox(10, 1)")
+        # Side by side, the obstacle run's box lies across its own lane only (the fault run has none).
+        np.testing.assert_allclose(b.evaluate("replay.obstacles()"), [[[1.5, -0.45, 0], [2.1, 0.45, 0.092]]])
         b.evaluate("replay.setLayout('overlay')")
         over = b.evaluate("replay.robotBox(10, 1)")
         self.assertNotEqual(side, over)  # side by side, the second run is drawn beside the first
+        np.testing.assert_allclose(b.evaluate("replay.obstacles()"), [[[1.5, -3, 0], [2.1, 3, 0.092]]])
         self.assertEqual(b.errors, [])
 
 

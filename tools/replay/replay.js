@@ -10,7 +10,7 @@
   marks.parsed = performance.now();
   const LEGS = ["RF", "RH", "LF", "LH"];
   const SPEEDS = [0.25, 0.5, 1, 2, 4];
-  const RUN_COLOURS = [0x3b6ea5, 0xd9822b, 0x4a9a4a, 0x8e5ba8, 0x777777];
+  const RUN_COLOURS = [0x3b6ea5, 0x2a9d8f, 0x8e5ba8, 0x4a9a4a, 0x777777];  // trunks (none like the obstacle's)
   const LEG_COLOURS = { RF: "#1f77b4", RH: "#ff7f0e", LF: "#2ca02c", LH: "#d62728" };  // report.py's
   const EVENT_COLOURS = { drop: "#8e44ad", leg_lost: "#c0392b", leg_rejoined: "#27ae60", fault_due: "#e67e22",
                           restart_due: "#16a085", fall: "#000000" };
@@ -285,13 +285,19 @@
     return box;
   }
 
-  // Boxes of the runs' obstacles with their offsets, merged where equal boxes overlap side by side.
+  // Boxes of the runs' obstacles with their offsets. Side by side, each run's box is drawn across its own lane
+  // only (its offset +- half the spacing), so that a run without one is not seen beside another's; equal boxes of
+  // neighbouring lanes merge into one.
   function obstacles() {
-    const out = [];
+    const out = [], lanes = layout === "side" && runs.length > 1;
     for (const r of runs) {
       if (!r.d.obstacle) continue;
       const [a, b] = r.d.obstacle, box = new THREE.Box3(new THREE.Vector3(a[0], a[1] + r.offset, a[2]),
                                                         new THREE.Vector3(b[0], b[1] + r.offset, b[2]));
+      if (lanes) {
+        box.min.y = Math.max(box.min.y, r.offset - SIDE_SPACING / 2);
+        box.max.y = Math.min(box.max.y, r.offset + SIDE_SPACING / 2);
+      }
       const same = out.find(o => o.min.x === box.min.x && o.max.x === box.max.x && o.max.z === box.max.z &&
                                  o.min.y <= box.max.y && box.min.y <= o.max.y);
       if (same) same.union(box); else out.push(box);
