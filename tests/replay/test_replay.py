@@ -285,7 +285,7 @@ class WithoutData(unittest.TestCase):
                 open(os.path.join(tmp, "telemetry.csv"), "w", newline="") as g:
             rows = csv.reader(f)
             head = next(rows)
-            keep = [i for i, c in enumerate(head) if not re.match(r"[RL][FH]_(q\d|foot_)", c)]  # an older run
+            keep = [i for i, c in enumerate(head) if not re.match(r"[RL][FH]_(q\d|foot_[xyz])$", c)]  # an older run
             w = csv.writer(g, lineterminator="\n")
             for r in [head] + list(rows):
                 w.writerow([r[i] for i in keep])
