@@ -1,0 +1,137 @@
+#!/usr/bin/python3
+"""An evolution strategy over an imposed gait's settings, scored on the locomotion targets (docs/locomotion.md).
+
+  research/tune/es_search.py OUT_DIR --scenario scenarios/walk_imposed.yaml --speed 0.25 \\
+      --range controller.MI=0.09:0.18:0.13 --range controller.v=0.07:0.14:0.09 ... \\
+      [--seeds 1,2,3,4,5] [--gens 12] [--pop 10] [--sigma 0.12] [--rng 1] [--orchestrator build/bin/orchestrator]
+
+Each --range K=LO:HI:START is searched between LO and HI from START. A (mu/mu, lambda) strategy (mu = pop / 2,
+log weights, the step shrinking by 7 % a generation) runs each candidate in-process over the seeds (the landing
+phases) and scores it by the mean over seeds of its shortfalls against the targets: 5 for a fall; otherwise
+2 (speed short of --speed + 0.02) / --speed, (65 mm - the lowest foot's median clearance) / 60 mm, twice each
+foot's duty outside 0.47-0.73, stance pieces above 1, (|heading change| - 0.12) / 0.15 (each counted where
+positive). Writes OUT_DIR/log.jsonl (one line per candidate: score, settings, per-seed figures) and prints the
+best candidate each generation. The margins inside the targets keep the search off their edges.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def figures(summary):
+    """The per-seed figures the score uses, or None for a run that fell or has no locomotion section."""
+    if summary is None or summary.get("stability", {}).get("fell") or "locomotion" not in summary:
+        return None
+    lo = summary["locomotion"]
+    clear = [x if x is not None else 0.0 for x in lo["swing_clearance_m"].values()]
+    duty = [x if x is not None else 1.0 for x in lo["duty_factor"].values()]
+    pieces = [x if x is not None else 3.0 for x in lo["stance_pieces_per_stride"].values()]
+    return dict(v=lo["speed_mps"], h=abs(lo["heading_change_rad"]), cl=min(clear), dmin=min(duty), dmax=max(duty),
+                pc=max(pieces))
+
+
+def shortfall(f, speed):
+    if f is None:
+        return 5.0
+    return (2 * max(0.0, speed + 0.02 - f["v"]) / speed + max(0.0, 0.065 - f["cl"]) / 0.06
+            + 2 * (max(0.0, 0.47 - f["dmin"]) + max(0.0, f["dmax"] - 0.73)) + max(0.0, f["pc"] - 1.0)
+            + max(0.0, f["h"] - 0.12) / 0.15)
+
+
+class Search:
+    def __init__(self, a):
+        self.a = a
+        self.ranges = []
+        for r in a.range:
+            key, _, spec = r.partition("=")
+            try:
+                lo, hi, start = (float(x) for x in spec.split(":"))
+            except ValueError:
+                sys.exit(f"es_search: --range {r}: expected KEY=LO:HI:START")
+            if not lo < hi or not lo <= start <= hi:
+                sys.exit(f"es_search: --range {r}: needs LO < HI and START within them")
+            self.ranges.append((key, lo, hi, start))
+        if not self.ranges:
+            sys.exit("es_search: give at least one --range")
+        self.seeds = [int(s) for s in a.seeds.split(",")]
+        self.count = 0
+        os.makedirs(a.out, exist_ok=True)
+
+    def settings(self, x):
+        return [f"{k}={lo + (hi - lo) * xi:.5g}" for (k, lo, hi, _), xi in zip(self.ranges, x)]
+
+    def run(self, job):
+        sets, seed, d = job
+        cmd = [self.a.orchestrator, "run", self.a.scenario, "--mode", "inprocess", "--no-figures", "--out", d,
+               "--set", f"seed={seed}", "--set", f"plant.noise.seed={seed}"]
+        for s in sets:
+            cmd += ["--set", s]
+        shutil.rmtree(d, ignore_errors=True)
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        summary = None
+        if p.returncode == 0:
+            with open(os.path.join(d, "summary.json")) as f:
+                summary = json.load(f)
+        elif "bad scenario" in p.stderr:
+            sys.exit(p.stderr.strip())
+        shutil.rmtree(d, ignore_errors=True)
+        return figures(summary)
+
+    def score(self, x, pool):
+        self.count += 1
+        sets = self.settings(x)
+        jobs = [(sets, s, os.path.join(self.a.out, "runs", f"{self.count}-{s}")) for s in self.seeds]
+        per_seed = list(pool.map(self.run, jobs))
+        total = float(np.mean([shortfall(f, self.a.speed) for f in per_seed]))
+        with open(os.path.join(self.a.out, "log.jsonl"), "a") as f:
+            f.write(json.dumps(dict(score=total, sets=sets, seeds=self.seeds, figures=per_seed)) + "\n")
+        return total
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("out")
+    ap.add_argument("--scenario", required=True)
+    ap.add_argument("--speed", type=float, required=True, help="the speed target, m/s")
+    ap.add_argument("--range", action="append", default=[], metavar="KEY=LO:HI:START")
+    ap.add_argument("--seeds", default="1,2,3,4,5")
+    ap.add_argument("--gens", type=int, default=12)
+    ap.add_argument("--pop", type=int, default=10)
+    ap.add_argument("--sigma", type=float, default=0.12, help="the first step, in units of each range")
+    ap.add_argument("--rng", type=int, default=1)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--orchestrator", default=os.path.join(REPO, "build", "bin", "orchestrator"))
+    a = ap.parse_args()
+    search = Search(a)
+    n = len(search.ranges)
+    mu = max(1, a.pop // 2)
+    w = np.log(mu + 0.5) - np.log(np.arange(1, mu + 1))
+    w /= w.sum()
+    rng = np.random.default_rng(a.rng)
+    mean = np.array([(s - lo) / (hi - lo) for _, lo, hi, s in search.ranges])
+    sigma = a.sigma
+    with ThreadPoolExecutor(a.jobs) as pool:
+        best = (search.score(mean, pool), mean)
+        print(f"start: {best[0]:.3f}", flush=True)
+        for g in range(a.gens):
+            xs = np.clip(mean + sigma * rng.standard_normal((a.pop, n)), 0, 1)
+            scores = [search.score(x, pool) for x in xs]
+            order = np.argsort(scores)
+            mean = np.sum(w[:, None] * xs[order[:mu]], axis=0)
+            if scores[order[0]] < best[0]:
+                best = (scores[order[0]], xs[order[0]])
+            sigma *= 0.93
+            print(f"generation {g + 1}/{a.gens}: best of it {scores[order[0]]:.3f}, best {best[0]:.3f}: "
+                  + " ".join(search.settings(best[1])), flush=True)
+
+
+if __name__ == "__main__":
+    main()
