@@ -100,8 +100,13 @@ Node::Node(const std::string& name, int domain, Transport transport) : name_(nam
   pq.wire_protocol().builtin.discovery_config.leaseDuration = duration(std::chrono::milliseconds(2000));
   pq.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
       duration(std::chrono::milliseconds(500));
-  // An explicit transport wins; with kDefault, NEUROLOCO_TRANSPORT may choose (default, shm, udp or impaired).
-  std::string choice = transport == Transport::kShm ? "shm" : transport == Transport::kUdp ? "udp" : "default";
+  // An explicit transport wins; with kDefault, NEUROLOCO_TRANSPORT may choose (builtin, shm, udp or impaired), and
+  // unset it is UDPv4 alone. Not Fast DDS's shared memory by default: a peer frozen while it held its shared-memory
+  // port's lock (SIGSTOP, or a hung process) blocks the sender's Fast DDS event thread, which also runs the
+  // liveliness timers, so the frozen leg was never seen lost (docs/distributed.md, "Why UDP"); and shared memory
+  // does not survive SIGKILLed peers (a run restarting a leg 20 times stalled at the 5th restart; upstream issues
+  // 5053 and 5469). UDPv4 costs a lockstep run about 4 % of its speed.
+  std::string choice = transport == Transport::kShm ? "shm" : "udp";
   if (transport == Transport::kDefault) {
     const char* env = std::getenv("NEUROLOCO_TRANSPORT");
     if (env && *env) choice = env;
@@ -125,8 +130,8 @@ Node::Node(const std::string& name, int domain, Transport transport) : name_(nam
       pq.transport().user_transports.push_back(std::make_shared<ImpairedTransportDescriptor>(imp));
       std::fprintf(stderr, "%s: impaired UDPv4 transport (%s)\n", name.c_str(), to_string(imp).c_str());
     }
-  } else if (choice != "default") {
-    throw std::runtime_error("NEUROLOCO_TRANSPORT='" + choice + "' is not one of: default, shm, udp, impaired");
+  } else if (choice != "builtin") {
+    throw std::runtime_error("NEUROLOCO_TRANSPORT='" + choice + "' is not one of: builtin, shm, udp, impaired");
   }
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq);
   if (!participant_) throw std::runtime_error(name + ": cannot create a DDS participant on domain " + std::to_string(domain));

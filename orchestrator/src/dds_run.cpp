@@ -117,14 +117,9 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   ChildrenGuard guard{children};
   std::map<std::string, std::vector<std::string>> argv_of;  // to start a killed process again
   std::map<std::string, int> starts;
-  // A run with faults goes over UDP alone (unless NEUROLOCO_TRANSPORT says otherwise): Fast DDS 2.9's shared
-  // memory transport does not survive SIGKILLed peers (measured: a run restarting a leg 20 times stalled at the
-  // 5th restart over shared memory, and passed 20 of 20 over UDP; upstream issues 5053 and 5469).
-  std::vector<std::string> env;
-  if (!s.faults.empty() && !std::getenv("NEUROLOCO_TRANSPORT")) env.push_back("NEUROLOCO_TRANSPORT=udp");
   // Impaired links (scenario key impair): both ends of every leg's link, the legs and the simulator, send through
   // the impaired transport; the body reflex and the recorder do not.
-  std::vector<std::string> impaired_env = env;
+  std::vector<std::string> impaired_env;
   if (!s.run.impair.empty()) {
     try {
       (void)dds::parse_impairment(s.run.impair);
@@ -138,7 +133,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
     const int k = ++starts[name];
     const std::string log = name + (k == 1 ? "" : "." + std::to_string(k)) + ".log";
     const bool impaired = name != "body_reflex";
-    children.push_back(spawn(name, argv_of.at(name), (logs / log).string(), impaired ? impaired_env : env));
+    children.push_back(spawn(name, argv_of.at(name), (logs / log).string(), impaired ? impaired_env : std::vector<std::string>{}));
   };
   auto fail = [&](const std::string& why) {  // the guard stops the children on the way out
     out.failure = why;

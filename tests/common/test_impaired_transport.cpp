@@ -484,7 +484,7 @@ TEST(ImpairedTransportEnv, SelectsTheTransportOrNamesWhatIsWrong) {
   setenv("NEUROLOCO_TRANSPORT", "netem", 1);
   const std::string unknown = error_of(Transport::kDefault);
   EXPECT_NE(unknown.find("NEUROLOCO_TRANSPORT"), std::string::npos) << unknown;
-  EXPECT_NE(unknown.find("default, shm, udp, impaired"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("builtin, shm, udp, impaired"), std::string::npos) << unknown;
   EXPECT_EQ(error_of(Transport::kUdp), "") << "an explicit transport ignores the environment";
 
   setenv("NEUROLOCO_TRANSPORT", "impaired", 1);

@@ -101,6 +101,27 @@ inline std::vector<std::string> rows_without_loop_us(const std::string& path) {
   return rows;
 }
 
+// Waits until the file at `path` contains `needle` (a recorded event, a log line), at most `timeout`; true if it
+// does. The bound is for a real hang only: the caller goes on as soon as the text is there.
+inline bool wait_for_text(const std::string& path, const std::string& needle, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (slurp(path).find(needle) == std::string::npos) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(10ms);
+  }
+  return true;
+}
+
+// Waits until no process of the group `pgid` is left (kill(-pgid, 0) fails), at most `timeout`; true if none is.
+inline bool wait_group_gone(pid_t pgid, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (kill(-pgid, 0) == 0) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(10ms);
+  }
+  return true;
+}
+
 inline std::string fresh_dir(const std::string& name) {
   const fs::path d = fs::path(::testing::TempDir()) / ("neuroloco_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(d);

@@ -214,23 +214,6 @@ TEST(Distributed, RefusesABadScenarioBeforeStartingAnyProcess) {
   }
 }
 
-// Each process leaves cleanly (exit status 0) within 2 s of SIGTERM.
-TEST(Distributed, ProcessesExitCleanlyOnSigterm) {
-  const std::string d = std::to_string(test_domain(3));
-  const std::vector<std::vector<std::string>> cmds{{kBin + "/leg_controller", "--leg", "LH", "--domain", d},
-                                                   {kBin + "/body_reflex", "--domain", d},
-                                                   {kBin + "/simulator", "--domain", d}};
-  for (const auto& cmd : cmds) {
-    const Proc p = start(cmd, ::testing::TempDir() + "/sigterm.txt");
-    std::this_thread::sleep_for(800ms);  // up and running its DDS participant
-    ASSERT_EQ(kill(p.pid, SIGTERM), 0);
-    const int st = wait_exit(p, 2000ms);
-    if (st == -1) kill_group(p);
-    ASSERT_NE(st, -1) << cmd[0] << " still running 2 s after SIGTERM";
-    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd[0] << " status " << st << ": " << slurp(p.out);
-  }
-}
-
 namespace {
 
 // Collects, through DDS discovery, every remote participant's name and the topics of its readers and writers.
@@ -324,6 +307,37 @@ TEST(Distributed, EachLegSubscribesOnlyToItsOwnTopics) {
   }
 }
 
+// Each process leaves cleanly (exit status 0) within 2 s of SIGTERM, once it is up: its participant discovered
+// with its run/status writer (its stop handlers are installed before its participant is made).
+TEST(Distributed, ProcessesExitCleanlyOnSigterm) {
+  namespace fdds = eprosima::fastdds::dds;
+  const int domain = test_domain(3);
+  const std::string d = std::to_string(domain);
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cmds{
+      {"leg_LH", {kBin + "/leg_controller", "--leg", "LH", "--domain", d}},
+      {"body_reflex", {kBin + "/body_reflex", "--domain", d}},
+      {"simulator", {kBin + "/simulator", "--domain", d}}};
+  DiscoveryWatcher watcher;
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipant* p = factory->create_participant(static_cast<fdds::DomainId_t>(domain),
+                                                           fdds::PARTICIPANT_QOS_DEFAULT, &watcher);
+  ASSERT_NE(p, nullptr);
+  for (const auto& [name, cmd] : cmds) {
+    const Proc proc = start(cmd, ::testing::TempDir() + "/sigterm.txt");
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while (!watcher.topics(name, false).count("run/status") && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(10ms);
+    EXPECT_TRUE(watcher.topics(name, false).count("run/status")) << name << " was not discovered within 30 s";
+    ASSERT_EQ(kill(proc.pid, SIGTERM), 0);
+    const int st = wait_exit(proc, 2000ms);
+    if (st == -1) kill_group(proc);
+    ASSERT_NE(st, -1) << cmd[0] << " still running 2 s after SIGTERM";
+    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd[0] << " status " << st << ": " << slurp(proc.out);
+  }
+  p->delete_contained_entities();
+  factory->delete_participant(p);
+}
+
 // A run whose processes are all SIGKILLed mid-run leaves a telemetry.csv readable up to its last full row, and
 // nothing (shared memory, ports) in the way of the next run.
 TEST(Distributed, KilledRunLeavesReadableTelemetryAndNothingInTheWay) {
@@ -339,7 +353,7 @@ TEST(Distributed, KilledRunLeavesReadableTelemetryAndNothingInTheWay) {
   }
   ASSERT_GE(lines, 200u) << slurp(orch.out);
   kill_group(orch);  // the orchestrator and every process it started: one process group
-  std::this_thread::sleep_for(200ms);
+  ASSERT_TRUE(wait_group_gone(orch.pid, 10s)) << "a process of the killed run is still there";
   std::ifstream f(dir + "/telemetry.csv");
   std::string header;
   std::getline(f, header);
@@ -368,8 +382,10 @@ TEST(Distributed, PausedLegIsLostThenRejoinsAndTheRunCompletes) {
   const pid_t leg = child_with(orch.pid, "--leg RF");
   ASSERT_GT(leg, 0) << slurp(orch.out);
   kill(leg, SIGSTOP);
-  std::this_thread::sleep_for(700ms);  // longer than the 200 ms lease
+  // Paused until the simulator has recorded the loss (its 200 ms lease; 30 s only for a real hang).
+  const bool lost = wait_for_text(dir + "/events.csv", ",leg_lost,RF", 30s);
   kill(leg, SIGCONT);
+  EXPECT_TRUE(lost) << "leg RF, stopped, was not seen lost within 30 s: " << slurp(dir + "/events.csv");
   const int st = wait_exit(orch, std::chrono::seconds(120));
   if (st == -1) kill_group(orch);
   ASSERT_NE(st, -1) << "the run hung after the leg came back";

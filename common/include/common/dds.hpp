@@ -52,8 +52,9 @@ constexpr std::chrono::milliseconds kLivelinessAssertPeriod{50};
 fdds::DataWriterQos writer_qos(Role role);
 fdds::DataReaderQos reader_qos(Role role);
 
-// Which transports a participant uses: Fast DDS's defaults (shared memory and UDPv4), or only one of them. With
-// kDefault the environment may choose: NEUROLOCO_TRANSPORT=default|shm|udp|impaired, where impaired is UDPv4
+// Which transports a participant uses: UDPv4 alone, or shared memory alone. With kDefault the environment may
+// choose: NEUROLOCO_TRANSPORT=builtin|shm|udp|impaired (unset: udp), where builtin is Fast DDS's own default
+// (shared memory and UDPv4, dds.cpp says why it is not ours) and impaired is UDPv4
 // alone whose outgoing datagrams are delayed and dropped as NEUROLOCO_IMPAIR says ("delay_ms=5,loss=0.05,seed=3",
 // common/impaired_transport.hpp). A bad value of either is a std::runtime_error naming the variable.
 enum class Transport { kDefault, kShm, kUdp };
