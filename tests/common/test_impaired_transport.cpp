@@ -454,8 +454,10 @@ TEST(ImpairedTransportDds, DelayShowsInTheOneWayLatency) {
   EXPECT_TRUE(delayed.in_order);
   EXPECT_GE(delayed.min_ms, 20.0) << "no sample before its delay";
   EXPECT_GE(delayed.median_ms, 20.0);
-  EXPECT_LT(delayed.median_ms, 40.0) << "the delay is applied once";
-  EXPECT_LT(base.median_ms, 10.0) << "without impairment the latency is far below the delay";
+  // Against the same exchange without impairment, measured just before on the same machine (so a loaded machine
+  // shifts both): the delay is added once (20 ms, not 40), and without it the latency is well below the delay.
+  EXPECT_LT(delayed.median_ms - base.median_ms, 30.0) << "the delay is applied once";
+  EXPECT_LT(base.median_ms, delayed.median_ms - 10.0) << "without impairment the latency is below the delay";
   EXPECT_GE(delayed.counts.delayed, 200u);
 }
 
@@ -504,7 +506,7 @@ TEST(ImpairedTransportEnv, SelectsTheTransportOrNamesWhatIsWrong) {
   }
   EXPECT_GT(neuroloco::dds::impairment_totals().counts().sent, before);
 
-  for (const char* ok : {"default", "shm", "udp"}) {
+  for (const char* ok : {"builtin", "shm", "udp"}) {
     setenv("NEUROLOCO_TRANSPORT", ok, 1);
     EXPECT_EQ(error_of(Transport::kDefault), "") << ok;
   }

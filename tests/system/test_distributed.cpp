@@ -291,7 +291,9 @@ TEST(Distributed, EachLegSubscribesOnlyToItsOwnTopics) {
                watcher.topics("body_reflex", true).size() >= 2;
     std::this_thread::sleep_for(50ms);
   }
-  std::this_thread::sleep_for(300ms);  // anything more would have shown up by now
+  // A settle for an absence (no endpoint beyond these): one discovered later than this would go unseen, so the
+  // pause can only weaken the test, never fail it.
+  std::this_thread::sleep_for(300ms);
   for (const auto& [name, e] : expected) {
     EXPECT_EQ(watcher.topics(name, true), e.first) << name << "'s readers";
     EXPECT_EQ(watcher.topics(name, false), e.second) << name << "'s writers";
