@@ -24,7 +24,7 @@ for ((i = 1; i <= runs; i++)); do
   start=$(date +%s)
   if ctest --test-dir build --output-on-failure --timeout 600 -j2 "$@" > "$logs/run_$i.log" 2>&1; then
     passed=$((passed + 1))
-    echo "test_loop: run $i of $runs passed ($(($(date +%s) - start)) s; $(grep -o '[0-9]* tests passed' "$logs/run_$i.log" || true))"
+    echo "test_loop: run $i of $runs passed ($(($(date +%s) - start)) s; $(grep -oE '[0-9]+% tests passed, [0-9]+ tests failed out of [0-9]+' "$logs/run_$i.log" || true))"
   else
     echo "test_loop: run $i of $runs FAILED ($(($(date +%s) - start)) s); log: $logs/run_$i.log" >&2
     grep -E '^\s*[0-9]+ - |\*\*\*Failed|Failed  ' "$logs/run_$i.log" >&2 || true
