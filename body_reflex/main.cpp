@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "body_reflex/attitude_reflex.hpp"
+#include "common/cli.hpp"
 #include "common/dds.hpp"
 #include "common/legs.hpp"
 #include "common/process.hpp"
@@ -134,7 +135,7 @@ int main(int argc, char** argv) {
       "for each leg. Parameters come from the scenario the orchestrator publishes on run/control."};
   int domain = -1;
   app.add_option("--domain", domain, "DDS domain id (default: $NEUROLOCO_DOMAIN or 0)")->check(CLI::Range(0, 232));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = neuroloco::parse_command_line(app, argc, argv)) return *rc;
   neuroloco::install_stop_handlers();
   try {
     neuroloco::ReflexProcess p(domain >= 0 ? domain : neuroloco::dds::default_domain());

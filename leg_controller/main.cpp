@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "common/cli.hpp"
 #include "common/dds.hpp"
 #include "common/legs.hpp"
 #include "common/process.hpp"
@@ -215,7 +216,7 @@ int main(int argc, char** argv) {
   int domain = -1;
   app.add_option("--leg", leg, "the leg this process controls")->required()->check(CLI::IsMember(std::vector<std::string>(kLegNames.begin(), kLegNames.end())));
   app.add_option("--domain", domain, "DDS domain id (default: $NEUROLOCO_DOMAIN or 0)")->check(CLI::Range(0, 232));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = neuroloco::parse_command_line(app, argc, argv)) return *rc;
   install_stop_handlers();
   try {
     LegProcess p(*leg_index(leg), domain >= 0 ? domain : neuroloco::dds::default_domain());

@@ -20,6 +20,7 @@
 
 #include "analysis/json.hpp"
 
+#include "common/cli.hpp"
 #include "common/dds.hpp"
 #include "common/process.hpp"
 #include "orchestrator/bench.hpp"
@@ -293,7 +294,16 @@ int main(int argc, char** argv) {
   echo->group("");
   echo->add_option("--domain", echo_domain)->required();
   echo->add_option("--transport", echo_transport)->check(CLI::IsMember({"shm", "udp"}));
-  CLI11_PARSE(app, argc, argv);
+  // Of an unknown command CLI11 says only that a subcommand is required: name it.
+  if (argc > 1 && argv[1][0] != '-') {
+    try {
+      app.get_subcommand(argv[1]);
+    } catch (const CLI::OptionNotFound&) {
+      std::cerr << "orchestrator: unknown command '" << argv[1] << "' (run, report or bench; --help lists them)\n";
+      return kUsageError;
+    }
+  }
+  if (const auto rc = neuroloco::parse_command_line(app, argc, argv)) return *rc;
   install_stop_handlers();
   if (rt_priority > 0) {
     try {

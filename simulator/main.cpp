@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "common/cli.hpp"
 #include "common/dds.hpp"
 #include "common/legs.hpp"
 #include "common/process.hpp"
@@ -281,7 +282,7 @@ int main(int argc, char** argv) {
       "leg/<L>/command, integrates, and records run/telemetry. The scenario comes from run/control."};
   int domain = -1;
   app.add_option("--domain", domain, "DDS domain id (default: $NEUROLOCO_DOMAIN or 0)")->check(CLI::Range(0, 232));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = neuroloco::parse_command_line(app, argc, argv)) return *rc;
   neuroloco::install_stop_handlers();
   try {
     neuroloco::SimulatorProcess p(domain >= 0 ? domain : neuroloco::dds::default_domain());
