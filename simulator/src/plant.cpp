@@ -287,11 +287,13 @@ Plant::Plant(const std::string& urdf_path, const PlantParams& params, const Terr
     f.spheres.push_back({s.body, s.center_B, s.radius, leg, s.body == sm.root});
   }
   for (int l = 0; l < kLegs; ++l) {
+    const std::string foot = std::string(kLegNames[static_cast<std::size_t>(l)]) + kFootSuffix;
     bool found = false;
     for (const auto& s : f.spheres) found = found || s.leg == l;
-    if (!found)
-      throw UrdfError(urdf_path + ": link '" + std::string(kLegNames[static_cast<std::size_t>(l)]) + kFootSuffix +
-                      "' needs a <collision><sphere> (the foot)");
+    if (!found && !sm.links.count(foot))
+      throw UrdfError(urdf_path + ": the plant needs link '" + foot + "' (each leg's foot: RF_foot, RH_foot, " +
+                      "LF_foot, LH_foot, with a <collision><sphere>)");
+    if (!found) throw UrdfError(urdf_path + ": link '" + foot + "' needs a <collision><sphere> (the foot)");
   }
   f.terrain.has_box = terrain.obstacle;
   f.terrain.box = Box{Vec3(terrain.obstacle_distance, -terrain.obstacle_width / 2, 0),

@@ -484,6 +484,34 @@ TEST(Plant, RefusesBadSetup) {
   EXPECT_THROW(plant_param_table().load(YAML::Load("plant: {contact: {modulus: -1}}")["plant"], "s.yaml"), ParamError);
 }
 
+// The plant needs each leg's three joints and foot link by name; a robot without one is refused naming it.
+TEST(Plant, RefusesARobotWithoutALegsFootLinkOrJoint) {
+  std::ifstream in(kRobot);
+  const std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string path = ::testing::TempDir() + "/no_foot_" + std::to_string(::getpid()) + ".urdf";
+  auto refusal = [&](const std::string& from, const std::string& to) {
+    std::string text = urdf;
+    std::size_t count = 0;
+    for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()), ++count)
+      text.replace(at, from.size(), to);
+    EXPECT_GT(count, 0u) << from << " is not in " << kRobot;
+    std::ofstream(path) << text;
+    std::string message;
+    try {
+      Plant(path, defaults(), flat(), 60, 0);
+    } catch (const UrdfError& e) {
+      message = e.what();
+    }
+    std::remove(path.c_str());
+    return message;
+  };
+  const std::string foot = refusal("\"RF_foot\"", "\"RF_toe\"");
+  EXPECT_NE(foot.find(path), std::string::npos) << foot;
+  EXPECT_NE(foot.find(path + ": the plant needs link 'RF_foot'"), std::string::npos) << foot;
+  const std::string joint = refusal("\"LH_knee\"", "\"LH_elbow\"");
+  EXPECT_NE(joint.find(path + ": the plant needs joint 'LH_knee'"), std::string::npos) << joint;
+}
+
 TEST(Contact, SphereAgainstGroundAndBox) {
   SurfaceContact k{};
   EXPECT_FALSE(ground_contact(SimTK::Vec3(0, 0, 0.03), 0.026, k));

@@ -200,6 +200,16 @@ TEST(RobotModel, RefusesZeroMassAndZeroInertia) {
       << zero_inertia;
 }
 
+TEST(RobotModel, RefusesANegativeOrNonFiniteMass) {
+  for (const char* m : {"-2.5", "nan", "inf"}) {
+    const std::string e = error_of(robot_with(std::string(R"(<link name="child"><inertial><mass value=")") + m +
+                                                  R"("/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>)",
+                                              kGoodJoint));
+    EXPECT_NE(e.find("bad.urdf: link 'child' <inertial>: mass "), std::string::npos) << m << ": " << e;
+    EXPECT_NE(e.find("kg must be positive and finite"), std::string::npos) << m << ": " << e;
+  }
+}
+
 TEST(RobotModel, RefusesANonPositiveDefiniteOrUnphysicalInertia) {
   // Large products of inertia: an eigenvalue goes negative.
   const std::string npd = error_of(robot_with(
