@@ -28,6 +28,7 @@
 #include "orchestrator/run_dir.hpp"
 #include "run/inprocess.hpp"
 #include "scenario/scenario.hpp"
+#include "simulator/plant.hpp"
 
 namespace fs = std::filesystem;
 using namespace neuroloco;
@@ -87,6 +88,9 @@ int run_command(const RunOptions& o) {
   try {
     s = Scenario::load(o.scenario, sets);
     analysis_options(s);  // the analysis's own section, checked before any process starts
+    // The robot as the simulator will build it: a malformed URDF, one without the legs' joints and feet, or plant
+    // parameters that cannot hold together are refused here, not by the simulator once its peers have started.
+    const sim::Plant plant(s.run.robot, s.plant, s.terrain, s.run.control_rate, s.run.hold_until);
   } catch (const std::exception& e) {
     std::cerr << "orchestrator: bad scenario: " << e.what() << "\n";
     return 2;
