@@ -147,6 +147,7 @@ class SimulatorProcess : public TickTransport {
     const bool lockstep = s.run.timing == "lockstep";
     reflex_tick_ = -1;
     reflex_missed_ = 0;
+    newest_command_.fill(-1);
     TickPolicy policy;
     policy.lockstep = lockstep;
     TickSinks sinks;
@@ -234,12 +235,15 @@ class SimulatorProcess : public TickTransport {
   }
 
   // Takes every command waiting; the ones of this tick fill `got`, and the newest of any tick is the set point.
+  // A command of another run, of a tick not sent yet, or of a tick no newer than one already used (a stale
+  // sample, or a repeat) is ignored: it never takes the place of a newer answer.
   void take_commands(std::uint32_t tick, std::array<bool, kLegCount>& got, std::array<sim::LegSetPoint, kLegCount>& set,
                      std::array<LegReport, kLegCount>& reports) {
     for (std::size_t i = 0; i < kLegCount; ++i) {
       msg::LegCommand c;
       while (dds::take_one(command_[i], c)) {
-        if (c.run() != run_ || c.tick() > tick) continue;
+        if (c.run() != run_ || c.tick() > tick || static_cast<long>(c.tick()) <= newest_command_[i]) continue;
+        newest_command_[i] = static_cast<long>(c.tick());
         if (c.tick() == tick && !got[i]) {
           got[i] = true;
           const double us = 1e-3;
@@ -269,6 +273,7 @@ class SimulatorProcess : public TickTransport {
   std::array<msg::LegSensor, kLegCount> last_sensor_{};  // this tick's samples, for a resend
   msg::BodyState last_body_;
   std::array<LegLatency, kLegCount> latency_{};  // of this tick's commands
+  std::array<long, kLegCount> newest_command_{};  // the tick of each leg's newest command used (-1: none yet)
   long reflex_tick_ = -1;  // the newest tick the body reflex has answered (seen on reflex/LH)
   long reflex_missed_ = 0;  // commands computed without the reflex of the previous tick
 };
