@@ -56,6 +56,9 @@ std::vector<Fault> load_faults(const YAML::Node& node, const std::string& source
         x.restart_after = fault_number(kv.second, where + ".restart_after");
         if (x.restart_after <= 0) throw ParamError(where + ".restart_after must be > 0 (leave it out for no restart)");
       } else if (key == "kill") {
+        if (!kv.second.IsScalar())
+          throw ParamError(where + ".kill must name one process (RF, RH, LF, LH or body_reflex), not a " +
+                           (kv.second.IsSequence() ? "list" : kv.second.IsMap() ? "map" : "null"));
         x.kill = kv.second.as<std::string>();
         has_kill = true;
         if (std::find(kFaultTargets.begin(), kFaultTargets.end(), x.kill) == kFaultTargets.end())
