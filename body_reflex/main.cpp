@@ -51,7 +51,7 @@ class ReflexProcess {
       take_control();
       msg::BodyState b;
       while (dds::take_one(body_, b))
-        if (b.run() == run_ && reflex_net_) answer(b);
+        if (b.run() == run_ && reflex_net_ && b.tick() < ticks_) answer(b);  // not another run's, nor beyond its end
     }
     if (!failed_) status_.publish(msg::STATUS_STOPPED, run_);  // a FAILED status stays the last word
     if (!failed_) dds::linger_until_unmatched(control_, dds::kLingerAfterStop);  // the orchestrator leaves first
@@ -74,6 +74,7 @@ class ReflexProcess {
           const ReflexParams p = reflex_param_table().load(root["reflex"], "run/control");
           const RunParams run = load_run_params(root, "run/control");
           reflex_net_ = std::make_unique<AttitudeReflex>(p, 1.0 / run.control_rate);
+          ticks_ = run.ticks();
           run_ = c.run();
           status_.publish(msg::STATUS_RUNNING, run_);
         } catch (const std::exception& e) {
@@ -120,6 +121,7 @@ class ReflexProcess {
   dds::StatusPublisher status_;
   dds::fdds::WaitSet ws_;
   std::uint64_t run_ = 0;
+  long ticks_ = 0;  // the run's control ticks
   bool finished_ = false, failed_ = false;
   std::unique_ptr<AttitudeReflex> reflex_net_;
   std::array<msg::ReflexCommand, kLegCount> last_{};  // the reflexes of the last tick answered

@@ -84,6 +84,7 @@ class LegProcess {
           circuit_ = std::make_unique<LegCircuit>(cfg.controller, cfg.leg_joint_map[static_cast<std::size_t>(leg_)],
                                                   cfg.initial_o1[leg_], cfg.initial_o2[leg_]);
           lockstep_ = cfg.lockstep;
+          ticks_ = cfg.ticks;
           run_ = c.run();
           pending_.reset();
           reflexes_.clear();
@@ -102,7 +103,7 @@ class LegProcess {
   void take_reflexes() {
     msg::ReflexCommand r;
     while (dds::take_one(reflex_, r)) {
-      if (r.run() != run_) continue;
+      if (r.run() != run_ || r.tick() >= ticks_) continue;  // another run's, or of a tick this run never reaches
       reflexes_[r.tick()] = r;
       while (reflexes_.size() > 16) reflexes_.erase(reflexes_.begin());
     }
@@ -111,11 +112,12 @@ class LegProcess {
   // Only the newest sensor sample is answered: in lockstep the simulator waits for the current tick alone
   // (older ones were skipped while this leg was lost or not yet started), in realtime the newest one matters.
   // A sample of a tick already answered is the simulator asking again: the same command is sent again, the
-  // circuit does not step twice.
+  // circuit does not step twice. A sample of another run, or of a tick beyond the run's last, is not the
+  // simulator's: answered, it would step the circuit and leave every later tick of the run unanswered.
   void take_sensors() {
     msg::LegSensor s;
     while (dds::take_one(sensor_, s)) {
-      if (s.run() != run_ || !circuit_) continue;
+      if (s.run() != run_ || !circuit_ || s.tick() >= ticks_) continue;
       if (answered_ && s.tick() <= last_command_.tick()) {
         if (s.tick() == last_command_.tick()) command_->write(&last_command_);
         continue;
@@ -192,6 +194,7 @@ class LegProcess {
 
   std::uint64_t run_ = 0;
   bool lockstep_ = true;
+  long ticks_ = 0;  // the run's control ticks
   bool ready_ = false;
   std::optional<std::chrono::steady_clock::time_point> matched_since_;
   bool finished_ = false;

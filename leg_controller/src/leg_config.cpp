@@ -85,6 +85,7 @@ LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::stri
   c.joint_map = joint_map_param_table().load(root["joint_map"], source);
   const RunParams run = load_run_params(root, source);
   c.lockstep = run.timing == "lockstep";
+  c.ticks = run.ticks();
   check_cpg_start(c.controller, run.cpg_start);
   const auto seed = static_cast<std::uint64_t>(run.seed);
   const double shift = c.controller.mode == "imposed" ? imposed_start_phase(seed) : 0.0;

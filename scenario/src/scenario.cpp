@@ -304,6 +304,6 @@ std::string Scenario::to_yaml() const {
 
 std::string Fault::process() const { return kill == "body_reflex" ? kill : "leg_" + kill; }
 
-long Scenario::ticks() const { return std::lround(run.duration * run.control_rate); }
+long Scenario::ticks() const { return run.ticks(); }
 
 }  // namespace neuroloco

@@ -2,6 +2,7 @@
 // the orchestrator validates them and every process reads them with the same table and defaults.
 #pragma once
 
+#include <cmath>
 #include <string>
 
 #include <yaml-cpp/yaml.h>
@@ -21,6 +22,9 @@ struct RunParams {
   std::string lost_leg_policy;  // hold | limp
   std::string cpg_start;        // in_phase (the paper's) | random (each leg's phase from the seed)
   std::string impair;           // NEUROLOCO_IMPAIR spec of the legs' and simulator's processes; "" for none
+
+  // Control ticks in the run (0 .. ticks() - 1): a sample of a later tick is not of this run.
+  long ticks() const { return std::lround(duration * control_rate); }
 };
 const ParamTable<RunParams>& run_param_table();  // section "": the top-level keys
 

@@ -18,6 +18,7 @@ struct LegConfig {
   JointMap joint_map;                              // the robot's joint_map section, as declared
   std::array<JointMap, kLegCount> leg_joint_map{};  // each leg's own map: joint_map_for_leg(joint_map, leg)
   bool lockstep = true;
+  long ticks = 0;  // the run's control ticks: sensors and reflexes of a later tick are not of this run
   std::array<double, kLegCount> initial_o1{}, initial_o2{};  // each leg's CPG start
 };
 
