@@ -25,7 +25,7 @@ if(_no_mpl EQUAL 0)
 endif()
 
 # The scenario's faults list and base key.
-neuroloco_test(test_scenario SOURCES test_scenario_faults.cpp LIBS neuroloco_scenario)
+neuroloco_test(test_scenario SOURCES test_scenario_faults.cpp test_scenario_inputs.cpp LIBS neuroloco_scenario)
 target_compile_definitions(test_scenario PRIVATE NEUROLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The orchestrator's run directory, written from a short in-process run.
