@@ -23,3 +23,9 @@ neuroloco_test(test_locomotion SOURCES test_locomotion.cpp LIBS neuroloco_analys
 target_compile_definitions(test_locomotion PRIVATE NEUROLOCO_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                            NEUROLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_locomotion orchestrator analyze_run)
+
+# Bad inputs (docs/bad_inputs.md): bad command lines of every executable, and samples crafted on a run's topics.
+neuroloco_test(test_bad_inputs SOURCES test_bad_inputs.cpp LIBS neuroloco_dds)
+target_compile_definitions(test_bad_inputs PRIVATE NEUROLOCO_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                           NEUROLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_bad_inputs orchestrator simulator leg_controller body_reflex)
