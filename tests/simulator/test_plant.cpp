@@ -484,7 +484,8 @@ TEST(Plant, RefusesBadSetup) {
   EXPECT_THROW(plant_param_table().load(YAML::Load("plant: {contact: {modulus: -1}}")["plant"], "s.yaml"), ParamError);
 }
 
-// The plant needs each leg's three joints and foot link by name; a robot without one is refused naming it.
+// The plant needs each leg's three joints (revolute or continuous) and foot link by name; a robot without one is
+// refused naming it.
 TEST(Plant, RefusesARobotWithoutALegsFootLinkOrJoint) {
   std::ifstream in(kRobot);
   const std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -510,6 +511,9 @@ TEST(Plant, RefusesARobotWithoutALegsFootLinkOrJoint) {
   EXPECT_NE(foot.find(path + ": the plant needs link 'RF_foot'"), std::string::npos) << foot;
   const std::string joint = refusal("\"LH_knee\"", "\"LH_elbow\"");
   EXPECT_NE(joint.find(path + ": the plant needs joint 'LH_knee'"), std::string::npos) << joint;
+  const std::string type = refusal("name=\"RF_knee\" type=\"revolute\"", "name=\"RF_knee\" type=\"prismatic\"");
+  EXPECT_NE(type.find(path + ": joint 'RF_knee' must be revolute or continuous, not prismatic"), std::string::npos)
+      << type;
 }
 
 TEST(Contact, SphereAgainstGroundAndBox) {
