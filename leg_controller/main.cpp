@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "common/cli.hpp"
 #include "common/dds.hpp"
 #include "common/legs.hpp"
 #include "common/process.hpp"
@@ -83,6 +84,7 @@ class LegProcess {
           circuit_ = std::make_unique<LegCircuit>(cfg.controller, cfg.leg_joint_map[static_cast<std::size_t>(leg_)],
                                                   cfg.initial_o1[leg_], cfg.initial_o2[leg_]);
           lockstep_ = cfg.lockstep;
+          ticks_ = cfg.ticks;
           run_ = c.run();
           pending_.reset();
           reflexes_.clear();
@@ -101,7 +103,7 @@ class LegProcess {
   void take_reflexes() {
     msg::ReflexCommand r;
     while (dds::take_one(reflex_, r)) {
-      if (r.run() != run_) continue;
+      if (r.run() != run_ || r.tick() >= ticks_) continue;  // another run's, or of a tick this run never reaches
       reflexes_[r.tick()] = r;
       while (reflexes_.size() > 16) reflexes_.erase(reflexes_.begin());
     }
@@ -110,11 +112,12 @@ class LegProcess {
   // Only the newest sensor sample is answered: in lockstep the simulator waits for the current tick alone
   // (older ones were skipped while this leg was lost or not yet started), in realtime the newest one matters.
   // A sample of a tick already answered is the simulator asking again: the same command is sent again, the
-  // circuit does not step twice.
+  // circuit does not step twice. A sample of another run, or of a tick beyond the run's last, is not the
+  // simulator's: answered, it would step the circuit and leave every later tick of the run unanswered.
   void take_sensors() {
     msg::LegSensor s;
     while (dds::take_one(sensor_, s)) {
-      if (s.run() != run_ || !circuit_) continue;
+      if (s.run() != run_ || !circuit_ || s.tick() >= ticks_) continue;
       if (answered_ && s.tick() <= last_command_.tick()) {
         if (s.tick() == last_command_.tick()) command_->write(&last_command_);
         continue;
@@ -191,6 +194,7 @@ class LegProcess {
 
   std::uint64_t run_ = 0;
   bool lockstep_ = true;
+  long ticks_ = 0;  // the run's control ticks
   bool ready_ = false;
   std::optional<std::chrono::steady_clock::time_point> matched_since_;
   bool finished_ = false;
@@ -215,7 +219,7 @@ int main(int argc, char** argv) {
   int domain = -1;
   app.add_option("--leg", leg, "the leg this process controls")->required()->check(CLI::IsMember(std::vector<std::string>(kLegNames.begin(), kLegNames.end())));
   app.add_option("--domain", domain, "DDS domain id (default: $NEUROLOCO_DOMAIN or 0)")->check(CLI::Range(0, 232));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = neuroloco::parse_command_line(app, argc, argv)) return *rc;
   install_stop_handlers();
   try {
     LegProcess p(*leg_index(leg), domain >= 0 ? domain : neuroloco::dds::default_domain());

@@ -20,6 +20,7 @@
 
 #include "analysis/json.hpp"
 
+#include "common/cli.hpp"
 #include "common/dds.hpp"
 #include "common/process.hpp"
 #include "orchestrator/bench.hpp"
@@ -27,6 +28,7 @@
 #include "orchestrator/run_dir.hpp"
 #include "run/inprocess.hpp"
 #include "scenario/scenario.hpp"
+#include "simulator/plant.hpp"
 
 namespace fs = std::filesystem;
 using namespace neuroloco;
@@ -86,6 +88,9 @@ int run_command(const RunOptions& o) {
   try {
     s = Scenario::load(o.scenario, sets);
     analysis_options(s);  // the analysis's own section, checked before any process starts
+    // The robot as the simulator will build it: a malformed URDF, one without the legs' joints and feet, or plant
+    // parameters that cannot hold together are refused here, not by the simulator once its peers have started.
+    const sim::Plant plant(s.run.robot, s.plant, s.terrain, s.run.control_rate, s.run.hold_until);
   } catch (const std::exception& e) {
     std::cerr << "orchestrator: bad scenario: " << e.what() << "\n";
     return 2;
@@ -293,7 +298,16 @@ int main(int argc, char** argv) {
   echo->group("");
   echo->add_option("--domain", echo_domain)->required();
   echo->add_option("--transport", echo_transport)->check(CLI::IsMember({"shm", "udp"}));
-  CLI11_PARSE(app, argc, argv);
+  // Of an unknown command CLI11 says only that a subcommand is required: name it.
+  if (argc > 1 && argv[1][0] != '-') {
+    try {
+      app.get_subcommand(argv[1]);
+    } catch (const CLI::OptionNotFound&) {
+      std::cerr << "orchestrator: unknown command '" << argv[1] << "' (run, report or bench; --help lists them)\n";
+      return kUsageError;
+    }
+  }
+  if (const auto rc = neuroloco::parse_command_line(app, argc, argv)) return *rc;
   install_stop_handlers();
   if (rt_priority > 0) {
     try {
