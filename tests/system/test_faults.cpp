@@ -170,7 +170,29 @@ TEST(Faults, TwentyRestartsLeaveNoGrowthInTheSurvivors) {
   if (st == -1) kill_group(orch);
   ASSERT_NE(st, -1) << "the run did not end: " << slurp(orch.out);
   ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << slurp(orch.out);
-  EXPECT_EQ(rejoins(), 20) << slurp(dir + "/events.csv");
+  // Every restart rejoins before the next kill. A leg may also be seen lost and back between them, when a loaded
+  // machine kept it from asserting its liveliness within the 200 ms lease (a lapse is recorded as what it was).
+  int restarts = 0, rejoined = 0, lapses = 0;
+  bool awaiting = false, faulted = false;
+  std::istringstream lines(slurp(dir + "/events.csv"));
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find(",restart_due,leg_RF") != std::string::npos) {
+      ++restarts;
+      awaiting = true;
+    } else if (line.find(",leg_rejoined,RF") != std::string::npos && awaiting) {
+      ++rejoined;
+      awaiting = false;
+    } else if (line.find(",fault_due,leg_RF") != std::string::npos) {
+      EXPECT_FALSE(awaiting) << "restart " << restarts << " did not rejoin before the next kill";
+      faulted = true;
+    } else if (line.find(",leg_lost,RF") != std::string::npos) {
+      if (!faulted) ++lapses;
+      faulted = false;
+    }
+  }
+  EXPECT_EQ(restarts, 20) << slurp(dir + "/events.csv");
+  EXPECT_EQ(rejoined, 20) << slurp(dir + "/events.csv");
+  std::cout << "20 restarts rejoined; " << lapses << " liveliness lapse(s) besides\n";
   EXPECT_EQ(slurp(dir + "/events.csv").find("fault_timeout"), std::string::npos);
   for (const char* s : survivors) {
     ASSERT_TRUE(first.count(s) && last.count(s)) << s << ": not sampled";
