@@ -206,8 +206,8 @@ class Intruder {
     body_->write(&b);
   }
 
-  // Waits until the six processes' status writers are matched, the simulator reads leg/RF/command, leg RF reads leg/RF/sensor (beside the intruder's own reader)
-  // and reflex/RF, and the body reflex reads body/state.
+  // Waits until the six processes' status writers are matched, the simulator reads leg/RF/command, leg RF reads
+  // leg/RF/sensor (beside the intruder's own reader) and reflex/RF, and the body reflex reads body/state.
   bool wait_matched(std::chrono::seconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < deadline) {
