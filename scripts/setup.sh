@@ -13,6 +13,7 @@ packages=(
   python3 python3-matplotlib python3-numpy python3-yaml      # analysis and figures
   libjs-three                                                # three.js, inlined into the 3-D replay page
   valgrind                                                   # instruction counts (callgrind)
+  openssl                                                    # DDS Security certificates (scripts/make_certs.sh)
 )
 # The replay page's tests and its video: a headless browser and an encoder. NEUROLOCO_NO_BROWSER=1 leaves them
 # out (docker/Dockerfile: the image runs experiments, and writes the pages without them).
