@@ -22,6 +22,7 @@
 
 #include "common/dds.hpp"
 #include "common/process.hpp"
+#include "common/security.hpp"
 #include "orchestrator/bench.hpp"
 #include "orchestrator/dds_run.hpp"
 #include "orchestrator/run_dir.hpp"
@@ -98,6 +99,23 @@ int run_command(const RunOptions& o) {
     std::cerr << "orchestrator: --mode inprocess runs as fast as it can; realtime timing needs --mode dds\n";
     return 2;
   }
+  // DDS Security (security.enabled, the default; docs/security.md). The folder of $NEUROLOCO_SECURITY_DIR if set,
+  // else build/security, which scripts/make_certs.sh makes (or checks) before the run. Attached, the processes were
+  // given their certificates by whoever started them, and the orchestrator uses the folder it is given.
+  std::string security_dir;
+  bool make_certs = false;
+  if (o.mode == "dds" && s.security.enabled) {
+    security_dir = neuroloco::dds::security_dir_from_env();
+    if (o.attach && security_dir.empty()) {
+      std::cerr << "orchestrator: --attach without " << neuroloco::dds::kSecurityDirVariable
+                << ": this run is not secured (recorded as security.enabled: false); docker/compose_run.sh hands "
+                   "every container its certificates\n";
+      s.security.enabled = false;
+    } else if (security_dir.empty()) {
+      security_dir = (bin_dir().parent_path() / "security").string();
+      make_certs = true;
+    }
+  }
   const std::string dir = o.out.empty() ? "runs/" + s.run.name + "-" + o.mode + "-" + utc_stamp() : o.out;
   try {
     RunDirectory rd(dir, s, o.mode);
@@ -119,6 +137,8 @@ int run_command(const RunOptions& o) {
       d.domain = o.attach ? (o.domain >= 0 ? o.domain : neuroloco::dds::default_domain()) : claim_domain(o.domain);
       d.attach = o.attach;
       d.discovery_timeout_s = o.discovery_timeout;
+      d.security_dir = security_dir;
+      d.make_certs = make_certs;
       outcome = run_dds(s, d, rd, progress);
     }
     progress.done();

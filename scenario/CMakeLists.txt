@@ -4,6 +4,7 @@ add_library(neuroloco_scenario
   src/plant_params.cpp
   src/controller_params.cpp
   src/reflex_params.cpp
+  src/security_params.cpp
   src/scenario.cpp
   src/telemetry.cpp
 )

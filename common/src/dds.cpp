@@ -15,6 +15,7 @@
 #include "common/impaired_transport.hpp"
 #include "common/legs.hpp"
 #include "common/process.hpp"
+#include "common/security.hpp"
 
 namespace neuroloco::dds {
 
@@ -90,7 +91,8 @@ fdds::DataReaderQos reader_qos(Role role) {
   return q;
 }
 
-Node::Node(const std::string& name, int domain, Transport transport) : name_(name) {
+Node::Node(const std::string& name, int domain, Transport transport, std::optional<std::string> security_dir)
+    : name_(name) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   factory->load_profiles();  // so that an XML default profile (FASTRTPS_DEFAULT_PROFILES_FILE) applies
   fdds::DomainParticipantQos pq;
@@ -128,7 +130,17 @@ Node::Node(const std::string& name, int domain, Transport transport) : name_(nam
   } else if (choice != "default") {
     throw std::runtime_error("NEUROLOCO_TRANSPORT='" + choice + "' is not one of: default, shm, udp, impaired");
   }
+  // DDS Security: this process's identity, governance and permissions (docs/security.md).
+  const std::string sec_dir = security_dir ? *security_dir : security_dir_from_env();
+  if (!sec_dir.empty()) {
+    apply_security(pq, sec_dir, name);
+    secured_ = true;
+    std::fprintf(stderr, "%s: DDS Security on (identity %s of %s)\n", name.c_str(), name.c_str(), sec_dir.c_str());
+  }
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq);
+  if (!participant_ && secured_)
+    throw std::runtime_error(name + ": cannot create a secured DDS participant on domain " + std::to_string(domain) +
+                             " (identity " + name + " of " + sec_dir + ": see Fast DDS's security error above)");
   if (!participant_) throw std::runtime_error(name + ": cannot create a DDS participant on domain " + std::to_string(domain));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

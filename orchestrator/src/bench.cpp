@@ -98,7 +98,7 @@ std::vector<double> dds_round_trips(const std::string& self, int domain, dds::Tr
                              "/dev/null"));
   std::vector<double> rtt;
   {
-    dds::Node node("bench_ping", domain, transport);
+    dds::Node node("bench_ping", domain, transport, "");  // the floor: not secured
     auto* w = node.writer(node.topic<msg::LegSensorPubSubType>("bench/ping"), dds::Role::kTick);
     auto* r = node.reader(node.topic<msg::LegSensorPubSubType>("bench/pong"), dds::Role::kTick);
     dds::fdds::WaitSet ws;
@@ -144,7 +144,7 @@ std::string row(const char* name, const Stats& s) {
 }  // namespace
 
 int bench_echo(int domain, const std::string& transport) {
-  dds::Node node("bench_echo", domain, transport == "shm" ? dds::Transport::kShm : dds::Transport::kUdp);
+  dds::Node node("bench_echo", domain, transport == "shm" ? dds::Transport::kShm : dds::Transport::kUdp, "");
   auto* w = node.writer(node.topic<msg::LegSensorPubSubType>("bench/pong"), dds::Role::kTick);
   auto* r = node.reader(node.topic<msg::LegSensorPubSubType>("bench/ping"), dds::Role::kTick);
   dds::fdds::WaitSet ws;

@@ -1,6 +1,7 @@
 #include "orchestrator/dds_run.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +19,7 @@
 #include "common/impaired_transport.hpp"
 #include "common/legs.hpp"
 #include "common/process.hpp"
+#include "common/security.hpp"
 #include "orchestrator/children.hpp"
 #include "scenario/telemetry_msg.hpp"
 
@@ -57,8 +59,8 @@ struct Recorder {
   dds::fdds::DataReader* events;
   dds::fdds::WaitSet ws;
 
-  explicit Recorder(int domain)
-      : node("orchestrator", domain),
+  Recorder(int domain, const std::string& security_dir)
+      : node("orchestrator", domain, dds::Transport::kDefault, security_dir),
         control(node.writer(node.topic<msg::RunControlPubSubType>(dds::kControlTopic), dds::Role::kControl)),
         status(node.reader(node.topic<msg::ProcessStatusPubSubType>(dds::kStatusTopic), dds::Role::kControl)),
         telemetry(node.reader(node.topic<msg::TelemetryRowPubSubType>(dds::kTelemetryTopic), dds::Role::kRecord)),
@@ -106,6 +108,19 @@ struct ChildrenGuard {
 
 }  // namespace
 
+void make_certificates(const std::string& dir, const std::string& log) {
+  const std::string script = (fs::path(NEUROLOCO_SOURCE_DIR) / "scripts" / "make_certs.sh").string();
+  Child c = spawn("make_certs", {"/bin/bash", script, dir}, log);
+  int st = 0;
+  while (::waitpid(c.pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  c.exited = true;
+  c.status = st;
+  if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0))
+    throw std::runtime_error("cannot make the DDS Security certificates in " + dir + ": " + script + " " +
+                             describe_exit(c) + ":\n" + log_tail(c, 8));
+}
+
 RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, Progress& progress) {
   RunOutcome out;
   const auto t0 = Clock::now();
@@ -122,6 +137,17 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   // 5th restart over shared memory, and passed 20 of 20 over UDP; upstream issues 5053 and 5469).
   std::vector<std::string> env;
   if (!s.faults.empty() && !std::getenv("NEUROLOCO_TRANSPORT")) env.push_back("NEUROLOCO_TRANSPORT=udp");
+  // DDS Security: each process takes its own identity from the run's certificate folder (none: not secured, even
+  // if the orchestrator's own environment names a folder).
+  env.push_back(std::string(dds::kSecurityDirVariable) + "=" + o.security_dir);
+  if (!o.security_dir.empty() && o.make_certs) {
+    try {
+      make_certificates(o.security_dir, (logs / "make_certs.log").string());
+    } catch (const std::exception& e) {
+      out.failure = e.what();
+      return out;
+    }
+  }
   // Impaired links (scenario key impair): both ends of every leg's link, the legs and the simulator, send through
   // the impaired transport; the body reflex and the recorder do not.
   std::vector<std::string> impaired_env = env;
@@ -132,7 +158,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
       out.failure = "impair = '" + s.run.impair + "': " + e.what();
       return out;
     }
-    impaired_env = {"NEUROLOCO_TRANSPORT=impaired", "NEUROLOCO_IMPAIR=" + s.run.impair};
+    impaired_env = {"NEUROLOCO_TRANSPORT=impaired", "NEUROLOCO_IMPAIR=" + s.run.impair, env.back()};
   }
   auto start = [&](const std::string& name) {
     const int k = ++starts[name];
@@ -162,7 +188,12 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   }
   // The recorder's participant comes after the children, so that they inherit none of its sockets. It is deleted
   // first at the end, before the processes leave (dds::linger_until_unmatched).
-  std::optional<Recorder> recorder(std::in_place, o.domain);
+  std::optional<Recorder> recorder;
+  try {
+    recorder.emplace(o.domain, o.security_dir);
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
   Recorder& rec = *recorder;
   // Statuses count only from this run's own children (not from another run's processes on the domain);
   // attached, from any process of the right name.

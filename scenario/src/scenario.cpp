@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::set<std::string> kSections{"plant", "terrain", "controller", "joint_map", "reflex", "analysis", "faults"};
+const std::set<std::string> kSections{"plant", "terrain", "controller", "joint_map", "reflex", "security", "analysis", "faults"};
 // What a fault may kill: a leg's controller (by its leg's name) or the body reflex.
 const std::vector<std::string> kFaultTargets = [] {
   std::vector<std::string> t(kLegNames.begin(), kLegNames.end());
@@ -177,6 +177,7 @@ Scenario with_defaults(const YAML::Node& root, const std::string& source) {
   s.controller = controller_param_table().defaults();
   s.joint_map = joint_map_param_table().defaults();
   s.reflex = reflex_param_table().defaults();
+  s.security = security_param_table().defaults();
   return s;
 }
 
@@ -186,6 +187,7 @@ void load_sections(Scenario& s, const YAML::Node& root, const std::string& sourc
   s.controller = controller_param_table().load_unchecked(root["controller"], source, s.controller);
   s.joint_map = joint_map_param_table().load_unchecked(root["joint_map"], source, s.joint_map);
   s.reflex = reflex_param_table().load_unchecked(root["reflex"], source, s.reflex);
+  s.security = security_param_table().load_unchecked(root["security"], source, s.security);
   if (root["faults"]) s.faults = load_faults(root["faults"], source);
   if (const YAML::Node a = root["analysis"]; a && !a.IsNull()) {
     if (!a.IsMap()) throw ParamError(source + ": analysis must be a map of the analysis's options (docs/analysis.md)");
@@ -201,6 +203,7 @@ void check_all(const Scenario& s) {
   controller_param_table().check(s.controller);
   joint_map_param_table().check(s.joint_map);
   reflex_param_table().check(s.reflex);
+  security_param_table().check(s.security);
   check_cpg_start(s.controller, s.run.cpg_start);
   check_faults(s);
 }
@@ -224,6 +227,7 @@ void apply_override(Scenario& s, const std::string& kv) {
   if (head == "controller") return controller_param_table().set(s.controller, rest, value, src);
   if (head == "joint_map") return joint_map_param_table().set(s.joint_map, rest, value, src);
   if (head == "reflex") return reflex_param_table().set(s.reflex, rest, value, src);
+  if (head == "security") return security_param_table().set(s.security, rest, value, src);
   if (head == "analysis" && !rest.empty()) {  // checked by the orchestrator, with the rest of the section
     YAML::Node a = s.analysis.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::Load(s.analysis);
     a[rest] = value;
@@ -292,6 +296,7 @@ std::string Scenario::to_yaml() const {
   root["controller"] = controller_param_table().to_yaml(controller);
   root["joint_map"] = joint_map_param_table().to_yaml(joint_map);
   root["reflex"] = reflex_param_table().to_yaml(reflex);
+  root["security"] = security_param_table().to_yaml(security);
   if (!analysis.empty()) root["analysis"] = YAML::Load(analysis);
   root["faults"] = faults_to_yaml(faults);
   YAML::Emitter out;

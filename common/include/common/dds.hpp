@@ -6,6 +6,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <fastdds/dds/core/condition/WaitSet.hpp>
@@ -59,9 +60,13 @@ fdds::DataReaderQos reader_qos(Role role);
 enum class Transport { kDefault, kShm, kUdp };
 
 // One DDS participant with one publisher and one subscriber; deletes every entity it made when destroyed.
+// Secured (common/security.hpp) with the identity `name` of the certificate folder `security_dir`: by default the
+// folder $NEUROLOCO_SECURITY_DIR names (unset or empty: not secured); "" is never secured. A missing or unreadable
+// file of the identity is a std::runtime_error naming it.
 class Node {
  public:
-  Node(const std::string& name, int domain, Transport transport = Transport::kDefault);
+  Node(const std::string& name, int domain, Transport transport = Transport::kDefault,
+       std::optional<std::string> security_dir = std::nullopt);
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
@@ -79,10 +84,12 @@ class Node {
   fdds::DataReader* reader(fdds::Topic* topic, Role role);
   fdds::DomainParticipant* participant() const { return participant_; }
   const std::string& name() const { return name_; }
+  bool secured() const { return secured_; }
 
  private:
   fdds::Topic* make_topic(const std::string& name, fdds::TypeSupport& type);
   std::string name_;
+  bool secured_ = false;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

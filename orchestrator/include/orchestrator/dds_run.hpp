@@ -18,7 +18,15 @@ struct DdsRunOptions {
   int domain = 0;                   // DDS domain of the run
   double discovery_timeout_s = 20;  // wait for every process to be ready
   bool attach = false;              // start no process: wait for the six started by others
+  // DDS Security (docs/security.md): the certificate folder of the run ("" = not secured). The orchestrator's
+  // participant takes its identity "orchestrator" from it, and each process it starts its own, through
+  // $NEUROLOCO_SECURITY_DIR. With make_certs, scripts/make_certs.sh makes (or checks) the folder first.
+  std::string security_dir;
+  bool make_certs = false;
 };
+
+// Runs scripts/make_certs.sh DIR, its output to `log`; throws std::runtime_error with the end of the log if it fails.
+void make_certificates(const std::string& dir, const std::string& log);
 
 // The status names of the six processes of a run.
 const std::vector<std::string>& process_names();

@@ -11,6 +11,7 @@
 #include "scenario/controller_params.hpp"
 #include "scenario/plant_params.hpp"
 #include "scenario/reflex_params.hpp"
+#include "scenario/security_params.hpp"
 
 namespace neuroloco {
 
@@ -34,6 +35,7 @@ struct Scenario {
   ControllerParams controller;
   JointMap joint_map;
   ReflexParams reflex;
+  SecurityParams security;
   // The `analysis:` section as YAML text ("" = none): the run analysis's options (docs/analysis.md). It is
   // written back to scenario.yaml; its keys are checked by the orchestrator, whose analysis owns them.
   std::string analysis;
