@@ -24,7 +24,7 @@ done
 [ -r "$repo_dir/common/include/common/legs.hpp" ] || { echo "make_certs.sh: cannot read common/include/common/legs.hpp" >&2; exit 2; }
 
 mkdir -p "$dir"
-exec 9>"$dir/.lock"
+exec 9>>"$dir/.lock"
 flock 9
 
 # The legs, from the code's own list: constexpr std::array<const char*, kLegCount> kLegNames{"RF", "RH", "LF", "LH"};
