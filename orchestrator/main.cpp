@@ -3,13 +3,17 @@
 // telemetry.csv, events.csv, summary.json and figures/.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -104,6 +108,15 @@ int run_command(const RunOptions& o) {
   // given their certificates by whoever started them, and the orchestrator uses the folder it is given.
   std::string security_dir;
   bool make_certs = false;
+  // A process restarted into a running secured run stalled it in Fast DDS 2.9.1 (measured: the 20-restart run
+  // stopped after the 11th rejoin, no telemetry for 30 s; docs/security.md): a scenario that restarts a process
+  // runs unsecured, and says so.
+  const bool restarts = std::any_of(s.faults.begin(), s.faults.end(), [](const Fault& f) { return f.restarts(); });
+  if (o.mode == "dds" && s.security.enabled && restarts) {
+    std::cerr << "orchestrator: this scenario restarts a process, which DDS Security in Fast DDS 2.9.1 does not "
+                 "survive (docs/security.md): the run is not secured (recorded as security.enabled: false)\n";
+    s.security.enabled = false;
+  }
   if (o.mode == "dds" && s.security.enabled) {
     security_dir = neuroloco::dds::security_dir_from_env();
     if (o.attach && security_dir.empty()) {
@@ -235,6 +248,58 @@ int bench_rate(double duration, double start, int steps, bool load) {
   return 0;
 }
 
+// `orchestrator bench security`: what DDS Security costs. Lockstep runs of the flat scenario, secured and not,
+// alternating (so that both see the same machine), and their tick (loop_us p50, p99), real-time factor and start-up
+// side by side with the ratios of the medians (docs/performance.md).
+int bench_security(double duration, int runs) {
+  char tmpl[] = "/tmp/neuroloco_security_XXXXXX";
+  const char* tmp = mkdtemp(tmpl);
+  if (!tmp) return 1;
+  std::printf("lockstep runs of scenarios/flat.yaml, %.0f s simulated each, security on and off alternating:\n", duration);
+  std::printf("  %-9s %4s %12s %12s %8s %10s\n", "security", "run", "loop p50 us", "loop p99 us", "rtf", "startup s");
+  std::map<bool, std::vector<double>> p50, p99, rtf, startup;
+  for (int k = 0; k < runs; ++k)
+    for (const bool on : {true, false}) {
+      RunOptions ro;
+      ro.scenario = (fs::path(NEUROLOCO_SOURCE_DIR) / "scenarios" / "flat.yaml").string();
+      ro.out = std::string(tmp) + "/r" + std::to_string(k) + (on ? "on" : "off");
+      ro.sets = {"duration=" + std::to_string(duration), "timing=lockstep",
+                 std::string("security.enabled=") + (on ? "true" : "false")};
+      ro.report = false;
+      ro.quiet = true;
+      if (run_command(ro) != 0) {
+        std::printf("  %-9s %4d   the run failed\n", on ? "on" : "off", k + 1);
+        continue;
+      }
+      std::ifstream f(ro.out + "/summary.json");
+      std::stringstream ss;
+      ss << f.rdbuf();
+      const analysis::Json t = analysis::Json::parse(ss.str()).at("timing");
+      p50[on].push_back(t.at("loop_us_p50").as_number());
+      p99[on].push_back(t.at("loop_us_p99").as_number());
+      rtf[on].push_back(t.at("rtf").as_number());
+      startup[on].push_back(t.at("startup_s").as_number());
+      std::printf("  %-9s %4d %12.0f %12.0f %8.2f %10.2f\n", on ? "on" : "off", k + 1, p50[on].back(), p99[on].back(),
+                  rtf[on].back(), startup[on].back());
+      std::fflush(stdout);
+      fs::remove_all(ro.out);
+    }
+  fs::remove_all(tmp);
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return std::nan("");
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+  };
+  std::printf("  %-14s %12.0f %12.0f %8.2f %10.2f\n", "median on", median(p50[true]), median(p99[true]), median(rtf[true]),
+              median(startup[true]));
+  std::printf("  %-14s %12.0f %12.0f %8.2f %10.2f\n", "median off", median(p50[false]), median(p99[false]),
+              median(rtf[false]), median(startup[false]));
+  std::printf("  %-14s %12.2f %12.2f %8.2f %10.2f\n", "on / off", median(p50[true]) / median(p50[false]),
+              median(p99[true]) / median(p99[false]), median(rtf[true]) / median(rtf[false]),
+              median(startup[true]) / median(startup[false]));
+  return p50[true].empty() || p50[false].empty() ? 1 : 0;
+}
+
 // `orchestrator report RUN_DIR...`: the figures, one-page report and 3-D replay page of runs (tools/report.py, which
 // redoes the analysis with analyze_run when it is missing or stale); with video, each page rendered to an MP4 too.
 int report_command(const std::vector<std::string>& dirs, const std::string& out, bool video) {
@@ -305,8 +370,15 @@ int main(int argc, char** argv) {
   rate->add_option("--start", rate_start, "the first rate tried, doubled until late (Hz)")->check(CLI::Range(10.0, 2000.0));
   rate->add_option("--steps", rate_steps, "halvings of the interval after the first late rate")->check(CLI::Range(0, 10));
   rate->add_flag("--load", rate_load, "with a competing process keeping one core busy");
+  double security_duration = 20;
+  int security_runs = 3;
+  auto* security = bench->add_subcommand(
+      "security", "what DDS Security costs: lockstep runs secured and not, alternating, tick and real-time factor side by side");
+  security->add_option("--duration", security_duration, "simulated seconds of each run")->check(CLI::Range(2.0, 600.0));
+  security->add_option("--runs", security_runs, "runs of each kind")->check(CLI::Range(1, 50));
   add_rt_priority(latency);
   add_rt_priority(rate);
+  add_rt_priority(security);
   std::string echo_transport = "shm";
   int echo_domain = 0;
   auto* echo = app.add_subcommand("bench-echo", "(internal) the echo side of the DDS ping-pong");
@@ -327,6 +399,7 @@ int main(int argc, char** argv) {
   if (report->parsed()) return report_command(report_dirs, report_out, report_video);
   if (echo->parsed()) return bench_echo(echo_domain, echo_transport);
   if (rate->parsed()) return bench_rate(rate_duration, rate_start, rate_steps, rate_load);
+  if (security->parsed()) return bench_security(security_duration, security_runs);
   if (latency->parsed()) {
     // Our tick first: a lockstep run of the flat scenario, then the floor measured the same way.
     char tmpl[] = "/tmp/neuroloco_bench_XXXXXX";

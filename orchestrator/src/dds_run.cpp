@@ -42,6 +42,9 @@ namespace {
 
 // Wall time without a telemetry row after which a running run counts as stalled.
 constexpr double kStallTimeout_s = 30.0;
+// Secured start-ups (see the discovery loop of run_dds): attempts in all, and the wait of each but the last.
+constexpr int kSecuredStartAttempts = 5;
+constexpr double kSecuredAttempt_s = 10.0;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -221,6 +224,15 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   };
 
   // Discovery: every process reports READY once it has matched the peers it talks to.
+  // Secured, a start-up that has not come together within kSecuredAttempt_s (or whose child died before the run)
+  // is started again, every process and the recorder afresh, up to kSecuredStartAttempts times in all: with DDS
+  // Security, Fast DDS 2.9.1 left 1 start-up in 6 of this system incomplete on a quiet machine, and up to 1 in 3
+  // on a loaded one (a pair of participants never matched, however long we waited; or an assertion in
+  // StatelessWriter::matched_reader_add aborted a process; docs/security.md). Nothing
+  // has run yet, so a fresh start changes nothing of the run. Attached, the processes are not ours to restart.
+  const int attempts = !o.attach && !o.security_dir.empty() ? kSecuredStartAttempts : 1;
+  int attempt = 1;
+  auto t_attempt = Clock::now();
   std::map<std::string, bool> ready;
   for (const auto& name : process_names()) ready[name] = false;
   while (true) {
@@ -231,12 +243,36 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
     for (const auto& [name, ok] : ready)
       if (!ok) missing += (missing.empty() ? "" : ", ") + name;
     if (missing.empty() && dds::matched_writers(rec.telemetry) > 0) break;
-    if (Child* c = reap(children)) return fail(failed_child(*c));
     if (stop_requested()) return fail("interrupted while waiting for the processes");
-    if (seconds_since(t0) > o.discovery_timeout_s)
-      return fail("these processes were not discovered and ready within " + std::to_string(o.discovery_timeout_s) +
-                  " s: " + (missing.empty() ? "the simulator's telemetry writer" : missing) + " (logs in " +
-                  logs.string() + ")");
+    const double window = attempt < attempts ? std::min(o.discovery_timeout_s, kSecuredAttempt_s) : o.discovery_timeout_s;
+    std::string why;
+    if (Child* c = reap(children))
+      why = failed_child(*c);
+    else if (seconds_since(t_attempt) > window)
+      why = "these processes were not discovered and ready within " + std::to_string(window) +
+            " s: " + (missing.empty() ? "the simulator's telemetry writer" : missing) + " (logs in " + logs.string() + ")";
+    if (!why.empty()) {
+      if (attempt >= attempts) return fail(attempts > 1 ? "start-up attempt " + std::to_string(attempt) + " of " +
+                                                              std::to_string(attempts) + ": " + why
+                                                        : why);
+      std::fprintf(stderr, "orchestrator: secured start-up attempt %d of %d failed (%s); starting every process again\n",
+                   attempt, attempts, why.substr(0, why.find('\n')).c_str());
+      recorder.reset();  // first, as at the end of a run
+      stop_all(children, 2.0);
+      children.clear();
+      try {
+        for (const auto& name : process_names()) start(name);
+        recorder.emplace(o.domain, o.security_dir);
+      } catch (const std::exception& e) {
+        return fail(e.what());
+      }
+      pid_of.clear();
+      for (const auto& c : children) pid_of[c.name] = static_cast<int>(c.pid);
+      for (auto& [name, ok] : ready) ok = false;
+      ++attempt;
+      t_attempt = Clock::now();
+      continue;
+    }
     dds::wait_for_data(rec.ws, 20ms);
   }
 
