@@ -30,5 +30,6 @@ neuroloco_test(test_body_reflex
   LIBS neuroloco_reflex)
 add_subdirectory(orchestrator)
 add_subdirectory(system)
+add_subdirectory(security)
 add_subdirectory(replay)
 add_subdirectory(docker)
