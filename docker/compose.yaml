@@ -21,6 +21,11 @@
 #   NEUROLOCO_IMPAIR  impaired links, as the scenario key impair ("delay_ms=5,loss=0.01,seed=1"), with
 #   NEUROLOCO_LINK_TRANSPORT=impaired: the simulator and the four legs send through the impaired UDPv4 transport
 #                     (docs/distributed.md); docker/compose_run.sh sets both from the scenario's impair or --set impair=
+#   NEUROLOCO_CERTS   the host folder of the DDS Security certificates (default ../build/security, which
+#                     docker/compose_run.sh makes with scripts/make_certs.sh), mounted read-only at /certs in every
+#                     container; each process takes its own identity from it (docs/security.md)
+#   NEUROLOCO_CONTAINER_SECURITY_DIR  the folder the processes are given (default /certs); empty: not secured
+#                     (docker/compose_run.sh empties it for --set security.enabled=false)
 # Works with docker-compose 1.29 (the unversioned Compose Specification) and with `docker compose` v2.
 
 x-process: &process
@@ -32,6 +37,10 @@ x-process: &process
     NEUROLOCO_DOMAIN: ${NEUROLOCO_DOMAIN:-0}
     # UDPv4 only (no shared memory between containers), multicast discovery: see the file.
     FASTRTPS_DEFAULT_PROFILES_FILE: /src/docker/fastdds_profile.xml
+    # DDS Security: every process is secured with the identity of its name from the read-only certificate folder.
+    NEUROLOCO_SECURITY_DIR: ${NEUROLOCO_CONTAINER_SECURITY_DIR-/certs}
+  volumes:
+    - ${NEUROLOCO_CERTS:-../build/security}:/certs:ro
 
 # Both ends of every leg's link, the simulator and the legs, may send through the impaired transport (as a
 # native run with the scenario key impair does); the body reflex and the orchestrator never do. Empty: the
@@ -77,6 +86,7 @@ services:
       ORCH_ARGS: ${ORCH_ARGS:-}
       RUN_NAME: ${RUN_NAME:-}
     volumes:
+      - ${NEUROLOCO_CERTS:-../build/security}:/certs:ro
       - ${NEUROLOCO_RUNS:-../runs}:/runs
     # --attach: the processes are the other services, not children. The run's name defaults to the scenario's
     # file name and the UTC time; ORCH_ARGS is read as shell words (quote a value that has spaces).

@@ -10,6 +10,9 @@
 # leaves it out), with the links of the simulator and the legs impaired when the scenario (or --set impair=)
 # has an `impair:` spec (NEUROLOCO_LINK_TRANSPORT=impaired and NEUROLOCO_IMPAIR in their containers), saves
 # each container's log (and logs/exit_codes.txt: how each ended) into the run directory's logs/, and takes the project down (COMPOSE_PROJECT_NAME chooses the project's name).
+# DDS Security (docs/security.md): the certificates are made with scripts/make_certs.sh into build/security
+# (NEUROLOCO_CERTS chooses another folder), the same script as a native run's, and mounted read-only into every
+# container, each process taking its own identity; --set security.enabled=false runs the containers unsecured.
 # SCENARIO is a path relative to the repository (default scenarios/flat.yaml); the run directory is
 # runs/NAME (default <scenario>-compose-<UTC time>; NEUROLOCO_RUNS moves the runs folder). Exits with the
 # orchestrator's status.
@@ -78,6 +81,27 @@ if [ "$fault" = auto ]; then
   if has_faults "$repo_dir/$scenario" || printf '%s\n' "${orch_args[@]:-}" | grep -q '^faults='; then fault=yes; else fault=no; fi
 fi
 
+# DDS Security: on unless --set security.enabled=false (or 0, no, off).
+secured=1
+for a in "${orch_args[@]:-}"; do
+  case "$a" in security.enabled=false|security.enabled=0|security.enabled=no|security.enabled=off) secured=0 ;;
+               security.enabled=*) secured=1 ;; esac
+done
+# A run that restarts a process (docker/fault.sh) runs unsecured, as natively (docs/security.md): a process
+# restarted into a running secured run stalled it in Fast DDS 2.9.1.
+if [ "$fault" = yes ] && [ "$secured" = 1 ]; then
+  secured=0
+  orch_args+=(--set security.enabled=false)
+fi
+export NEUROLOCO_CERTS=${NEUROLOCO_CERTS:-$repo_dir/build/security}
+if [ "$secured" = 1 ]; then
+  bash "$repo_dir/scripts/make_certs.sh" "$NEUROLOCO_CERTS"
+  export NEUROLOCO_CONTAINER_SECURITY_DIR=/certs
+else
+  mkdir -p "$NEUROLOCO_CERTS"  # mounted all the same, unused
+  export NEUROLOCO_CONTAINER_SECURITY_DIR=""
+fi
+
 if [ "$build" -eq 1 ]; then
   bash "$docker_dir/make_base_image.sh" --tag "${BASE_IMAGE:-debian:bookworm}"
   say "building the image ${NEUROLOCO_IMAGE:-neuroloco:latest} (docker/Dockerfile)"
@@ -131,7 +155,7 @@ finish() {
 trap finish EXIT
 trap 'exit 130' INT TERM
 
-say "project $project: $scenario${ORCH_ARGS:+ ($ORCH_ARGS)}, run directory $run$([ "$fault" = yes ] && echo ', with fault.sh')$([ -n "$impair" ] && echo ", links impaired ($impair)")"
+say "project $project: $scenario${ORCH_ARGS:+ ($ORCH_ARGS)}, run directory $run$([ "$fault" = yes ] && echo ', with fault.sh')$([ -n "$impair" ] && echo ", links impaired ($impair)")$([ "$secured" = 1 ] && echo ", DDS Security on ($NEUROLOCO_CERTS)" || echo ", DDS Security off")"
 if [ "$fault" = yes ]; then
   bash "$docker_dir/fault.sh" watch --run "$run" &
   fault_pid=$!
