@@ -1,6 +1,7 @@
 #include "orchestrator/dds_run.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +19,7 @@
 #include "common/impaired_transport.hpp"
 #include "common/legs.hpp"
 #include "common/process.hpp"
+#include "common/security.hpp"
 #include "orchestrator/children.hpp"
 #include "scenario/telemetry_msg.hpp"
 
@@ -40,6 +42,9 @@ namespace {
 
 // Wall time without a telemetry row after which a running run counts as stalled.
 constexpr double kStallTimeout_s = 30.0;
+// Secured start-ups (see the discovery loop of run_dds): attempts in all, and the wait of each but the last.
+constexpr int kSecuredStartAttempts = 5;
+constexpr double kSecuredAttempt_s = 10.0;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -57,8 +62,8 @@ struct Recorder {
   dds::fdds::DataReader* events;
   dds::fdds::WaitSet ws;
 
-  explicit Recorder(int domain)
-      : node("orchestrator", domain),
+  Recorder(int domain, const std::string& security_dir)
+      : node("orchestrator", domain, dds::Transport::kDefault, security_dir),
         control(node.writer(node.topic<msg::RunControlPubSubType>(dds::kControlTopic), dds::Role::kControl)),
         status(node.reader(node.topic<msg::ProcessStatusPubSubType>(dds::kStatusTopic), dds::Role::kControl)),
         telemetry(node.reader(node.topic<msg::TelemetryRowPubSubType>(dds::kTelemetryTopic), dds::Role::kRecord)),
@@ -106,6 +111,19 @@ struct ChildrenGuard {
 
 }  // namespace
 
+void make_certificates(const std::string& dir, const std::string& log) {
+  const std::string script = (fs::path(NEUROLOCO_SOURCE_DIR) / "scripts" / "make_certs.sh").string();
+  Child c = spawn("make_certs", {"/bin/bash", script, dir}, log);
+  int st = 0;
+  while (::waitpid(c.pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  c.exited = true;
+  c.status = st;
+  if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0))
+    throw std::runtime_error("cannot make the DDS Security certificates in " + dir + ": " + script + " " +
+                             describe_exit(c) + ":\n" + log_tail(c, 8));
+}
+
 RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, Progress& progress) {
   RunOutcome out;
   const auto t0 = Clock::now();
@@ -117,9 +135,20 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   ChildrenGuard guard{children};
   std::map<std::string, std::vector<std::string>> argv_of;  // to start a killed process again
   std::map<std::string, int> starts;
+  // DDS Security: each process takes its own identity from the run's certificate folder (none: not secured, even
+  // if the orchestrator's own environment names a folder).
+  const std::vector<std::string> env{std::string(dds::kSecurityDirVariable) + "=" + o.security_dir};
+  if (!o.security_dir.empty() && o.make_certs) {
+    try {
+      make_certificates(o.security_dir, (logs / "make_certs.log").string());
+    } catch (const std::exception& e) {
+      out.failure = e.what();
+      return out;
+    }
+  }
   // Impaired links (scenario key impair): both ends of every leg's link, the legs and the simulator, send through
   // the impaired transport; the body reflex and the recorder do not.
-  std::vector<std::string> impaired_env;
+  std::vector<std::string> impaired_env = env;
   if (!s.run.impair.empty()) {
     try {
       (void)dds::parse_impairment(s.run.impair);
@@ -127,13 +156,13 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
       out.failure = "impair = '" + s.run.impair + "': " + e.what();
       return out;
     }
-    impaired_env = {"NEUROLOCO_TRANSPORT=impaired", "NEUROLOCO_IMPAIR=" + s.run.impair};
+    impaired_env = {"NEUROLOCO_TRANSPORT=impaired", "NEUROLOCO_IMPAIR=" + s.run.impair, env.back()};
   }
   auto start = [&](const std::string& name) {
     const int k = ++starts[name];
     const std::string log = name + (k == 1 ? "" : "." + std::to_string(k)) + ".log";
     const bool impaired = name != "body_reflex";
-    children.push_back(spawn(name, argv_of.at(name), (logs / log).string(), impaired ? impaired_env : std::vector<std::string>{}));
+    children.push_back(spawn(name, argv_of.at(name), (logs / log).string(), impaired ? impaired_env : env));
   };
   auto fail = [&](const std::string& why) {  // the guard stops the children on the way out
     out.failure = why;
@@ -157,7 +186,12 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   }
   // The recorder's participant comes after the children, so that they inherit none of its sockets. It is deleted
   // first at the end, before the processes leave (dds::linger_until_unmatched).
-  std::optional<Recorder> recorder(std::in_place, o.domain);
+  std::optional<Recorder> recorder;
+  try {
+    recorder.emplace(o.domain, o.security_dir);
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
   Recorder& rec = *recorder;
   // Statuses count only from this run's own children (not from another run's processes on the domain);
   // attached, from any process of the right name.
@@ -185,6 +219,15 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   };
 
   // Discovery: every process reports READY once it has matched the peers it talks to.
+  // Secured, a start-up that has not come together within kSecuredAttempt_s (or whose child died before the run)
+  // is started again, every process and the recorder afresh, up to kSecuredStartAttempts times in all: with DDS
+  // Security, Fast DDS 2.9.1 left 1 start-up in 6 of this system incomplete on a quiet machine, and up to 1 in 3
+  // on a loaded one (a pair of participants never matched, however long we waited; or an assertion in
+  // StatelessWriter::matched_reader_add aborted a process; docs/security.md). Nothing
+  // has run yet, so a fresh start changes nothing of the run. Attached, the processes are not ours to restart.
+  const int attempts = !o.attach && !o.security_dir.empty() ? kSecuredStartAttempts : 1;
+  int attempt = 1;
+  auto t_attempt = Clock::now();
   std::map<std::string, bool> ready;
   for (const auto& name : process_names()) ready[name] = false;
   while (true) {
@@ -195,12 +238,36 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
     for (const auto& [name, ok] : ready)
       if (!ok) missing += (missing.empty() ? "" : ", ") + name;
     if (missing.empty() && dds::matched_writers(rec.telemetry) > 0) break;
-    if (Child* c = reap(children)) return fail(failed_child(*c));
     if (stop_requested()) return fail("interrupted while waiting for the processes");
-    if (seconds_since(t0) > o.discovery_timeout_s)
-      return fail("these processes were not discovered and ready within " + std::to_string(o.discovery_timeout_s) +
-                  " s: " + (missing.empty() ? "the simulator's telemetry writer" : missing) + " (logs in " +
-                  logs.string() + ")");
+    const double window = attempt < attempts ? std::min(o.discovery_timeout_s, kSecuredAttempt_s) : o.discovery_timeout_s;
+    std::string why;
+    if (Child* c = reap(children))
+      why = failed_child(*c);
+    else if (seconds_since(t_attempt) > window)
+      why = "these processes were not discovered and ready within " + std::to_string(window) +
+            " s: " + (missing.empty() ? "the simulator's telemetry writer" : missing) + " (logs in " + logs.string() + ")";
+    if (!why.empty()) {
+      if (attempt >= attempts) return fail(attempts > 1 ? "start-up attempt " + std::to_string(attempt) + " of " +
+                                                              std::to_string(attempts) + ": " + why
+                                                        : why);
+      std::fprintf(stderr, "orchestrator: secured start-up attempt %d of %d failed (%s); starting every process again\n",
+                   attempt, attempts, why.substr(0, why.find('\n')).c_str());
+      recorder.reset();  // first, as at the end of a run
+      stop_all(children, 2.0);
+      children.clear();
+      try {
+        for (const auto& name : process_names()) start(name);
+        recorder.emplace(o.domain, o.security_dir);
+      } catch (const std::exception& e) {
+        return fail(e.what());
+      }
+      pid_of.clear();
+      for (const auto& c : children) pid_of[c.name] = static_cast<int>(c.pid);
+      for (auto& [name, ok] : ready) ok = false;
+      ++attempt;
+      t_attempt = Clock::now();
+      continue;
+    }
     dds::wait_for_data(rec.ws, 20ms);
   }
 
