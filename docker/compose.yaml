@@ -25,7 +25,7 @@
 #                     docker/compose_run.sh makes with scripts/make_certs.sh), mounted read-only at /certs in every
 #                     container; each process takes its own identity from it (docs/security.md)
 #   NEUROLOCO_CONTAINER_SECURITY_DIR  the folder the processes are given (default /certs); empty: not secured
-#                     (docker/compose_run.sh empties it for --set security.enabled=false)
+#                     (docker/compose_run.sh empties it unless --set security.enabled=true)
 # Works with docker-compose 1.29 (the unversioned Compose Specification) and with `docker compose` v2.
 
 x-process: &process

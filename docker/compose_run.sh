@@ -12,7 +12,7 @@
 # each container's log (and logs/exit_codes.txt: how each ended) into the run directory's logs/, and takes the project down (COMPOSE_PROJECT_NAME chooses the project's name).
 # DDS Security (docs/security.md): the certificates are made with scripts/make_certs.sh into build/security
 # (NEUROLOCO_CERTS chooses another folder), the same script as a native run's, and mounted read-only into every
-# container, each process taking its own identity; --set security.enabled=false runs the containers unsecured.
+# container, each process taking its own identity, with --set security.enabled=true (off by default).
 # SCENARIO is a path relative to the repository (default scenarios/flat.yaml); the run directory is
 # runs/NAME (default <scenario>-compose-<UTC time>; NEUROLOCO_RUNS moves the runs folder). Exits with the
 # orchestrator's status.
@@ -81,11 +81,11 @@ if [ "$fault" = auto ]; then
   if has_faults "$repo_dir/$scenario" || printf '%s\n' "${orch_args[@]:-}" | grep -q '^faults='; then fault=yes; else fault=no; fi
 fi
 
-# DDS Security: on unless --set security.enabled=false (or 0, no, off).
-secured=1
+# DDS Security: off unless --set security.enabled=true (or 1, yes, on), as natively (docs/security.md).
+secured=0
 for a in "${orch_args[@]:-}"; do
-  case "$a" in security.enabled=false|security.enabled=0|security.enabled=no|security.enabled=off) secured=0 ;;
-               security.enabled=*) secured=1 ;; esac
+  case "$a" in security.enabled=true|security.enabled=1|security.enabled=yes|security.enabled=on) secured=1 ;;
+               security.enabled=*) secured=0 ;; esac
 done
 # A run that restarts a process (docker/fault.sh) runs unsecured, as natively (docs/security.md): a process
 # restarted into a running secured run stalled it in Fast DDS 2.9.1.

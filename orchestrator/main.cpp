@@ -108,7 +108,7 @@ int run_command(const RunOptions& o) {
     std::cerr << "orchestrator: --mode inprocess runs as fast as it can; realtime timing needs --mode dds\n";
     return 2;
   }
-  // DDS Security (security.enabled, the default; docs/security.md). The folder of $NEUROLOCO_SECURITY_DIR if set,
+  // DDS Security (security.enabled, off by default; docs/security.md). The folder of $NEUROLOCO_SECURITY_DIR if set,
   // else build/security, which scripts/make_certs.sh makes (or checks) before the run. Attached, the processes were
   // given their certificates by whoever started them, and the orchestrator uses the folder it is given.
   std::string security_dir;

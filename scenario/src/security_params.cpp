@@ -7,8 +7,8 @@ const ParamTable<SecurityParams>& security_param_table() {
   static const ParamTable<S> table{
       "security",
       {
-          {"enabled", &S::enabled, 1, 0, 1, "bool",
-           "DDS Security for DDS runs: each process authenticated by its certificate, allowed only its own topics, "
+          {"enabled", &S::enabled, 0, 0, 1, "bool",
+           "DDS Security for DDS runs (off by default, docs/security.md says why): each process authenticated by its certificate, allowed only its own topics, "
            "everything encrypted (docs/security.md); no effect in-process"},
       }};
   return table;

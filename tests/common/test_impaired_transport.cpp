@@ -45,7 +45,7 @@ namespace rtps = eprosima::fastdds::rtps;
 using eprosima::fastrtps::rtps::Locator_t;
 using eprosima::fastrtps::rtps::octet;
 
-constexpr int kDomain = 187;
+constexpr int kDomain = 230;  // outside the system tests' 100-199 and the runs' 1-99
 
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())

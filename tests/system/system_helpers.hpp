@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <fcntl.h>
+#include <stdexcept>
+#include <sys/file.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -24,8 +27,26 @@ using namespace std::chrono_literals;
 inline const std::string kBin = NEUROLOCO_BIN_DIR;
 inline const std::string kSrc = NEUROLOCO_SOURCE_DIR;
 
-// A DDS domain of this test process's own, so parallel tests never see each other.
-inline int test_domain(int offset) { return 100 + static_cast<int>((getpid() * 7 + offset) % 100); }
+// A DDS domain of this test process's own, so parallel tests never see each other: the test process claims one of
+// two blocks of 50 domains, 100-149 or 150-199, with an exclusive lock on /tmp/neuroloco-test-domains-<b>.lock
+// held until it ends (a third test process waits for a block), and offset (0-49) picks a domain in its block.
+// Derived from the process id alone, two tests once shared a domain, and one's intruding participant stopped the
+// other's run. (The orchestrator claims its run's domain with a lock of its own, which waits; it does not guard
+// the participants a test makes itself.)
+inline int test_domain(int offset) {
+  static const int base = [] {
+    for (int round = 0;; ++round)
+      for (int b = 0; b < 2; ++b) {
+        const std::string path = "/tmp/neuroloco-test-domains-" + std::to_string(b) + ".lock";
+        const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+        if (fd < 0) continue;
+        if (::flock(fd, round == 0 ? LOCK_EX | LOCK_NB : LOCK_EX) == 0) return 100 + 50 * b;  // fd stays open
+        ::close(fd);
+      }
+  }();
+  if (offset < 0 || offset >= 50) throw std::out_of_range("test_domain offset " + std::to_string(offset) + " not in 0..49");
+  return base + offset;
+}
 
 struct Proc {
   pid_t pid = -1;
