@@ -263,6 +263,16 @@ bool liveliness_lapsed(const std::string& dir) {
   return at != std::string::npos && std::stol(summary.substr(at + 17)) > 0;
 }
 
+// The run's telemetry equals the in-process reference, unless a liveliness lapse or a leg without the reflex made
+// the run another one (said, not compared).
+void expect_reference_unless_lapsed(const std::string& dir, const std::vector<std::string>& reference) {
+  if (liveliness_lapsed(dir))
+    std::cout << "a liveliness lapse or a leg without the reflex (events.csv, summary.json): not compared with the "
+                 "in-process run\n";
+  else
+    EXPECT_EQ(rows_without_loop_us(dir + "/telemetry.csv"), reference);
+}
+
 }  // namespace
 
 // The script is idempotent: a second call changes no file and says nothing; the documents are signed by the CA
@@ -468,19 +478,15 @@ TEST(Security, LfLegIdentityCannotWriteTheRfCommand) {
     ASSERT_NE(o1[n], kJunkO1) << "tick " << n << ": the RF leg's command was the intruder's";
     ASSERT_NE(q1[n], 3.0) << "tick " << n << ": the RF leg's command was the intruder's";
   }
-  if (liveliness_lapsed(dir))
-    std::cout << "a liveliness lapse or a leg without the reflex (events.csv, summary.json): not compared with the "
-                 "in-process run\n";
-  else
-    EXPECT_EQ(rows_without_loop_us(dir + "/telemetry.csv"), reference);
+  expect_reference_unless_lapsed(dir, reference);
 }
 
 // Only the orchestrator writes run/control: the identities of the other processes cannot make a writer of it. A
 // participant with the LF leg's real identity (which may read run/control) learns the run's id, and a participant
 // with that identity and permissions of another CA granting it run/control joins the running run and sends STOP of
-// that run throughout: its handshakes get as far as the permissions, its writer matches nobody and the run completes, equal to the
-// in-process run. (Without security
-// such a STOP ends the run: ParticipantWithoutCertificateSeesNoEndpointAndInjectsNothing.)
+// that run throughout: its handshakes get as far as the permissions, its writer matches nobody and the run
+// completes, equal to the in-process run. (Without security such a STOP ends the run:
+// ParticipantWithoutCertificateSeesNoEndpointAndInjectsNothing.)
 TEST(Security, StopFromAnyoneButTheOrchestratorIsIgnored) {
   const int duration = 30;
   const auto reference = inprocess_reference(duration);
@@ -535,11 +541,7 @@ TEST(Security, StopFromAnyoneButTheOrchestratorIsIgnored) {
                                        "on: the test proves nothing";
   EXPECT_EQ(matched, 0);
   EXPECT_EQ(rows_without_loop_us(dir + "/telemetry.csv").size(), reference.size());
-  if (liveliness_lapsed(dir))
-    std::cout << "a liveliness lapse or a leg without the reflex (events.csv, summary.json): not compared with the "
-                 "in-process run\n";
-  else
-    EXPECT_EQ(rows_without_loop_us(dir + "/telemetry.csv"), reference);
+  expect_reference_unless_lapsed(dir, reference);
 }
 
 // Security changes nothing of a lockstep run: the secured run's telemetry equals the one with security off, value
