@@ -28,6 +28,7 @@
 #include "common/dds.hpp"
 #include "common/process.hpp"
 #include "common/security.hpp"
+#include "common/stats.hpp"
 #include "orchestrator/bench.hpp"
 #include "orchestrator/dds_run.hpp"
 #include "orchestrator/run_dir.hpp"
@@ -290,11 +291,7 @@ int bench_security(double duration, int runs) {
       fs::remove_all(ro.out);
     }
   fs::remove_all(tmp);
-  auto median = [](std::vector<double> v) {
-    if (v.empty()) return std::nan("");
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
-  };
+  auto median = [](const std::vector<double>& v) { return percentile(v, 50); };  // NaN for no runs
   std::printf("  %-14s %12.0f %12.0f %8.2f %10.2f\n", "median on", median(p50[true]), median(p99[true]), median(rtf[true]),
               median(startup[true]));
   std::printf("  %-14s %12.0f %12.0f %8.2f %10.2f\n", "median off", median(p50[false]), median(p99[false]),
