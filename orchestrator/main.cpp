@@ -146,9 +146,12 @@ int run_command(const RunOptions& o) {
       sinks.row = [&](const TelemetryRecord& r) { rd.add_row(r); };
       sinks.event = [&](double t, const std::string& k, const std::string& d) { rd.add_event(t, k, d, wall_ns()); };
       sinks.progress = [&](double t) { progress.show(t); };
-      const RunTiming t = run_inprocess(s, sinks);
-      outcome.timing = t;
-      outcome.completed = true;
+      try {
+        outcome.timing = run_inprocess(s, sinks);
+        outcome.completed = true;
+      } catch (const std::runtime_error& e) {  // the run directory cannot be written (the disk full): the run ends
+        outcome.failure = e.what();
+      }
     } else {
       DdsRunOptions d;
       d.bin_dir = bin_dir().string();

@@ -148,6 +148,10 @@ class SimulatorProcess : public TickTransport {
     reflex_tick_ = -1;
     reflex_missed_ = 0;
     newest_command_.fill(-1);
+    owner_.fill(dds::fdds::InstanceHandle_t{});
+    owner_tick_.fill(-1);
+    duplicate_told_.fill(false);
+    stale_ = foreign_ = 0;
     TickPolicy policy;
     policy.lockstep = lockstep;
     TickSinks sinks;
@@ -161,7 +165,9 @@ class SimulatorProcess : public TickTransport {
     if (st.interrupted) return 0;  // the caller reports STOPPED, not FINISHED
     std::ostringstream detail;
     detail << "wall_s: " << st.wall_s << "\nlate_commands: " << st.late << "\noverruns: " << st.overruns
-           << "\nsensor_resends: " << st.resends << "\nreflex_missed: " << reflex_missed_ << "\n";
+           << "\nsensor_resends: " << st.resends << "\nreflex_missed: " << reflex_missed_
+           << "\ncommands_refused: " << st.commands.refused << "\ncommands_clamped: " << st.commands.clamped
+           << "\ncommands_stale: " << stale_ << "\ncommands_foreign: " << foreign_ << "\n";
     if (!st.jitter_us.empty())
       detail << "tick_jitter_us_p50: " << percentile(st.jitter_us, 50)
              << "\ntick_jitter_us_p99: " << percentile(st.jitter_us, 99)
@@ -172,6 +178,7 @@ class SimulatorProcess : public TickTransport {
 
   // TickTransport over DDS.
   void send(std::uint32_t tick, const sim::PlantSensors& s) override {
+    plant_time_ = s.t;
     publish_sensors(s, tick);
     latency_.fill(LegLatency{});
   }
@@ -194,6 +201,10 @@ class SimulatorProcess : public TickTransport {
     return reflex_tick_ >= tick;
   }
   void pause() override { std::this_thread::sleep_for(1ms); }
+  // A leg killed by a scheduled fault: its restarted controller is the leg's controller from its first command.
+  void kill(const Fault& f) override {
+    if (const auto leg = leg_index(f.kill)) owner_[static_cast<std::size_t>(*leg)] = dds::fdds::InstanceHandle_t{};
+  }
   LegLatency latency(std::size_t leg) const override { return latency_[leg]; }
 
   // The legs' sensors first (they are on the tick's critical path), then the body state for the reflex, whose
@@ -241,9 +252,16 @@ class SimulatorProcess : public TickTransport {
                      std::array<LegReport, kLegCount>& reports) {
     for (std::size_t i = 0; i < kLegCount; ++i) {
       msg::LegCommand c;
-      while (dds::take_one(command_[i], c)) {
-        if (c.run() != run_ || c.tick() > tick || static_cast<long>(c.tick()) <= newest_command_[i]) continue;
+      dds::fdds::InstanceHandle_t writer;
+      while (dds::take_one(command_[i], c, &writer)) {
+        if (c.run() != run_ || c.tick() > tick) continue;
+        if (!from_owner(i, writer, tick)) continue;
+        if (static_cast<long>(c.tick()) <= newest_command_[i]) {
+          stale_ += static_cast<long>(c.tick()) < newest_command_[i];  // a repeat (an answer to a resend) is not
+          continue;
+        }
         newest_command_[i] = static_cast<long>(c.tick());
+        owner_tick_[i] = static_cast<long>(tick);
         if (c.tick() == tick && !got[i]) {
           got[i] = true;
           const double us = 1e-3;
@@ -259,6 +277,27 @@ class SimulatorProcess : public TickTransport {
   }
 
   dds::Node node_;
+  // One controller per leg: the writer of the leg's commands used is the leg's owner. A command from another
+  // writer is refused while the owner lives and answers (two controllers of one leg, started by hand or by a
+  // compose mistake, are never mixed); it takes the leg over once the owner has gone (no other writer of the
+  // leg's commands alive, and no answer from the owner for two ticks), or after a scheduled kill of the leg.
+  bool from_owner(std::size_t i, const dds::fdds::InstanceHandle_t& writer, std::uint32_t tick) {
+    const bool gone = dds::alive_writers(command_[i]) <= 1 && static_cast<long>(tick) - owner_tick_[i] >= 2;
+    if (owner_[i] == dds::fdds::InstanceHandle_t{} || writer == owner_[i] || gone) {
+      owner_[i] = writer;
+      return true;
+    }
+    ++foreign_;
+    if (!duplicate_told_[i]) {
+      duplicate_told_[i] = true;
+      const std::string what = std::string(leg_name(static_cast<int>(i))) +
+                               ": a second controller of this leg answers; its commands are refused";
+      std::cerr << "simulator: " << what << "\n";
+      event(plant_time_, "duplicate_controller", what);
+    }
+    return false;
+  }
+
   dds::fdds::DataReader* control_;
   dds::fdds::DataReader* status_in_;
   dds::fdds::DataWriter* body_;
@@ -276,6 +315,11 @@ class SimulatorProcess : public TickTransport {
   std::array<long, kLegCount> newest_command_{};  // the tick of each leg's newest command used (-1: none yet)
   long reflex_tick_ = -1;  // the newest tick the body reflex has answered (seen on reflex/LH)
   long reflex_missed_ = 0;  // commands computed without the reflex of the previous tick
+  std::array<dds::fdds::InstanceHandle_t, kLegCount> owner_{};  // the writer of each leg's commands used (nil: none yet)
+  std::array<long, kLegCount> owner_tick_{};     // the tick at which the owner's newest command was used
+  std::array<bool, kLegCount> duplicate_told_{};  // duplicate_controller recorded for the leg
+  long stale_ = 0, foreign_ = 0;                   // commands ignored: older than one used; from a second controller
+  double plant_time_ = 0;                          // the simulated time of the tick being sent
 };
 
 }  // namespace

@@ -287,7 +287,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   bool finished = false;
   Clock::time_point finished_at, last_row = Clock::now();
   long next_tick = 0;
-  while (true) {
+  while (true) try {
     msg::TelemetryRow row;
     while (dds::take_one(rec.telemetry, row)) {
       if (row.run() != run) continue;
@@ -322,6 +322,8 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
         out.overruns = d["overruns"].as<long>();
         out.resends = d["sensor_resends"].as<long>();
         out.reflex_missed = d["reflex_missed"].as<long>();
+        out.timing.commands = {d["commands_refused"].as<long>(), d["commands_clamped"].as<long>(),
+                               d["commands_stale"].as<long>(), d["commands_foreign"].as<long>()};
         if (d["tick_jitter_us_p50"]) {
           out.jitter_p50_us = d["tick_jitter_us_p50"].as<double>();
           out.jitter_p99_us = d["tick_jitter_us_p99"].as<double>();
@@ -339,6 +341,8 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
     if (Child* c = reap(children)) return fail(failed_child(*c));
     if (stop_requested()) return fail("interrupted");
     dds::wait_for_data(rec.ws, 10ms);
+  } catch (const std::runtime_error& e) {  // the run directory cannot be written (the disk full): the run ends
+    return fail(e.what());
   }
   out.timing.ticks = rd.rows();
   if (out.timing.wall_s <= 0) out.timing.wall_s = seconds_since(t_run);

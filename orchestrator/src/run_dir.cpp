@@ -124,6 +124,12 @@ void RunDirectory::finish(const RunOutcome& o) {
   timing.set("overruns", o.overruns);
   timing.set("sensor_resends", o.resends);
   timing.set("reflex_missed", o.reflex_missed);
+  Json commands = Json::object();  // what became of the legs' commands (simulator/tick_loop.hpp, CommandCounts)
+  commands.set("refused", o.timing.commands.refused);
+  commands.set("clamped", o.timing.commands.clamped);
+  commands.set("stale", o.timing.commands.stale);
+  commands.set("foreign", o.timing.commands.foreign);
+  timing.set("commands", commands);
   timing.set("tick_jitter_us_p50", o.jitter_p50_us);
   timing.set("tick_jitter_us_p99", o.jitter_p99_us);
   timing.set("tick_jitter_us_max", o.jitter_max_us);
@@ -148,7 +154,10 @@ void RunDirectory::finish(const RunOutcome& o) {
   } catch (const std::exception& e) {
     analysis_error_ = e.what();
   }
-  std::ofstream(fs::path(dir_) / "summary.json") << text << "\n";
+  std::ofstream f(fs::path(dir_) / "summary.json");
+  f << text << "\n";
+  f.close();
+  if (!f) std::cerr << "orchestrator: cannot write " << (fs::path(dir_) / "summary.json").string() << " (is the disk full?)\n";
 }
 
 void RunDirectory::draw_figures(const std::string& bin_dir) const {

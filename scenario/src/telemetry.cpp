@@ -1,6 +1,11 @@
 #include "scenario/telemetry.hpp"
 
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
 #include <stdexcept>
+#include <unistd.h>
 
 namespace neuroloco {
 
@@ -37,24 +42,35 @@ void append_csv_row(std::string& out, const TelemetryRecord& r) {
   out += '\n';
 }
 
-CsvFile::CsvFile(const std::string& path, const std::string& header) : path_(path), f_(std::fopen(path.c_str(), "we")) {
-  if (!f_) throw std::runtime_error("cannot write " + path);
+CsvFile::CsvFile(const std::string& path, const std::string& header)
+    : path_(path), fd_(::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644)) {
+  if (fd_ < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
   write_line(header);
 }
 
 CsvFile::~CsvFile() {
-  if (f_) std::fclose(f_);
+  if (fd_ >= 0) ::close(fd_);
 }
 
-void CsvFile::write_line(const std::string& line) {
-  std::fwrite(line.data(), 1, line.size(), f_);
-  std::fputc('\n', f_);
-  std::fflush(f_);
-}
+void CsvFile::write_line(const std::string& line) { write_raw(line + "\n"); }
 
 void CsvFile::write_raw(const std::string& text) {
-  std::fwrite(text.data(), 1, text.size(), f_);
-  std::fflush(f_);
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : ENOSPC;
+      // Drop the part of this write that did go in: the file ends with the last whole row.
+      const bool cut = ::ftruncate(fd_, static_cast<off_t>(size_)) == 0 && ::lseek(fd_, static_cast<off_t>(size_), SEEK_SET) >= 0;
+      throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(err) + "; " +
+                               (cut ? "it keeps its " + std::to_string(rows_) + " lines written before, whole"
+                                    : "its last line may be cut short"));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  size_ += static_cast<long long>(text.size());
+  rows_ += static_cast<long>(std::count(text.begin(), text.end(), '\n'));
 }
 
 void EventLog::add(double t, const std::string& kind, const std::string& detail, std::int64_t wall_ns) {

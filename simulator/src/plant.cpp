@@ -146,6 +146,7 @@ struct Plant::Impl {
   double h = 0;
   long tick = 0;
   long rejected = 0;
+  long clamped = 0;
   bool held = false;
   std::unique_ptr<SimbodyModel> model;
   PlantForce* force = nullptr;  // owned by the force subsystem
@@ -351,10 +352,13 @@ PlantSensors Plant::step(const std::array<LegSetPoint, kLegs>& set_points) {
       ++m.rejected;  // hold the last set point
       continue;
     }
+    bool clamped = false;
     for (int j = 0; j < 3; ++j) {
       Servo& s = f.servos[static_cast<std::size_t>(leg * 3 + j)];
       s.set = std::clamp(sp.q[j], s.lower, s.upper);
+      clamped = clamped || s.set != sp.q[j];
     }
+    m.clamped += clamped;
   }
   m.state.invalidateAllCacheAtOrAbove(Stage::Dynamics);  // the forces' inputs changed
   const double t0 = static_cast<double>(m.tick) / m.rate;
@@ -450,6 +454,7 @@ double Plant::total_mass() const {
   return impl_->model->matter.calcSystemMass(impl_->state);
 }
 long Plant::rejected_set_points() const { return impl_->rejected; }
+long Plant::clamped_set_points() const { return impl_->clamped; }
 const PlantParams& Plant::params() const { return impl_->p; }
 const TerrainParams& Plant::terrain() const { return impl_->terrain; }
 

@@ -138,6 +138,8 @@ class Loop {
         st.jitter_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - next_tick).count());
       }
     }
+    st.commands.refused = plant_.rejected_set_points();
+    st.commands.clamped = plant_.clamped_set_points();
     st.interrupted = stopped();
     st.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
     return st;

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <string>
 
 #include <unistd.h>
@@ -396,6 +397,37 @@ TEST(Plant, IsDeterministic) {
       ASSERT_EQ(sa.legs[l].tau[1], sb.legs[l].tau[1]);
     }
   }
+}
+
+// A non-finite set point is not applied: the plant holds the leg's last good one, exactly as if that one had been
+// sent again; one beyond a joint's range is the range's end. Each is counted.
+TEST(Plant, BadSetPointsHoldTheLastGoodOneOrAreClampedAndAreCounted) {
+  const PlantParams p = defaults();
+  Plant a(kRobot, p, flat(), 60, 0), b(kRobot, p, flat(), 60, 0), c(kRobot, p, flat(), 60, 0);
+  std::array<LegSetPoint, kLegs> good = pose(p);
+  good[0].q[1] += 0.1;
+  for (int k = 0; k < 30; ++k) {
+    a.step(good);
+    b.step(good);
+    c.step(good);
+  }
+  std::array<LegSetPoint, kLegs> nan = good, beyond = good, at_limit = good;
+  nan[0].q[1] = std::nan("");
+  nan[3].q[2] = std::numeric_limits<double>::infinity();
+  beyond[2].q[2] = 50.0;
+  at_limit[2].q[2] = 1e9;  // clamped to the same end of the range
+  for (int k = 0; k < 30; ++k) {
+    const PlantSensors sa = a.step(good), sb = b.step(nan);
+    const PlantSensors sc = c.step(k % 2 ? beyond : at_limit);
+    for (std::size_t l = 0; l < kLegs; ++l)
+      for (std::size_t j = 0; j < 3; ++j) ASSERT_EQ(sa.legs[l].q[j], sb.legs[l].q[j]) << "tick " << k;
+    ASSERT_TRUE(all_finite(sc));
+  }
+  EXPECT_EQ(b.rejected_set_points(), 60);  // two legs, 30 ticks
+  EXPECT_EQ(b.clamped_set_points(), 0);
+  EXPECT_EQ(c.clamped_set_points(), 30);
+  EXPECT_EQ(c.rejected_set_points(), 0);
+  EXPECT_EQ(a.rejected_set_points() + a.clamped_set_points(), 0);
 }
 
 TEST(Plant, LimpLegsHaveNoTorqueAndNonFiniteSetPointsAreRejected) {

@@ -4,9 +4,14 @@
 // run's telemetry equal to the in-process run's.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <functional>
+#include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -331,4 +336,149 @@ TEST(MalformedSamples, SamplesOfATickBeyondTheRunDoNotChangeALockstepRun) {
         }
       });
   EXPECT_GE(crafted, 60) << "crafted for too few of the run's 180 ticks to tell";
+}
+
+namespace {
+
+// Leg RF's controller played by the test: it says READY and RUNNING as a leg does (and reads its reflex, unused),
+// and answers every tick the simulator sends RF. Its answers are bad by design: non-finite set points at every
+// fifth tick, set points far beyond every joint's range at the next, and before each answer a stale command of
+// three ticks before.
+class BadLeg {
+ public:
+  explicit BadLeg(int domain)
+      : node_("leg_RF", domain),
+        control_(node_.reader(node_.topic<msg::RunControlPubSubType>(ndds::kControlTopic), ndds::Role::kControl)),
+        sensor_(node_.reader(node_.topic<msg::LegSensorPubSubType>(ndds::leg_sensor_topic(0)), ndds::Role::kTick)),
+        command_(node_.writer(node_.topic<msg::LegCommandPubSubType>(ndds::leg_command_topic(0)), ndds::Role::kTickLive)),
+        reflex_(node_.reader(node_.topic<msg::ReflexCommandPubSubType>(ndds::reflex_topic(0)), ndds::Role::kTickLive)),
+        status_(node_, "leg_RF") {}
+
+  long nonfinite = 0, beyond = 0, stale = 0;  // of each kind, sent
+
+  // One pass: follows run/control, asserts liveliness, and answers the sensors that have come.
+  void poll() {
+    const auto now = std::chrono::steady_clock::now();
+    if (!ready_ && ndds::matched_writers(sensor_) > 0 && ndds::matched_readers(command_) > 0) {
+      ready_ = true;
+      status_.publish(msg::STATUS_READY, 0);
+    }
+    if (ready_ && now - last_assert_ >= ndds::kLivelinessAssertPeriod) {
+      command_->assert_liveliness();
+      last_assert_ = now;
+    }
+    msg::RunControl c;
+    while (ndds::take_one(control_, c))
+      if (c.command() == msg::CONTROL_START && run_ == 0) {
+        run_ = c.run();
+        status_.publish(msg::STATUS_RUNNING, run_);
+      } else if (c.command() == msg::CONTROL_STOP && c.run() == run_ && run_ != 0) {
+        status_.publish(msg::STATUS_STOPPED, run_);
+      }
+    msg::LegSensor s;
+    while (ndds::take_one(sensor_, s)) {
+      if (run_ == 0 || s.run() != run_ || static_cast<long>(s.tick()) <= answered_) continue;
+      answered_ = s.tick();
+      if (s.tick() >= 3) {
+        write(s, s.tick() - 3, {s.q()[0], s.q()[1], s.q()[2]});
+        ++stale;
+      }
+      std::array<double, 3> q{s.q()[0], s.q()[1], s.q()[2]};  // hold where it is
+      if (s.tick() % 5 == 1) {
+        q = {std::nan(""), s.q()[1], std::numeric_limits<double>::infinity()};
+        ++nonfinite;
+      } else if (s.tick() % 5 == 2) {
+        q = {5.0, -5.0, 5.0};
+        ++beyond;
+      }
+      write(s, s.tick(), q);
+    }
+  }
+
+ private:
+  void write(const msg::LegSensor& s, std::uint32_t tick, const std::array<double, 3>& q) {
+    msg::LegCommand c;
+    c.run(run_);
+    c.tick(tick);
+    c.t(s.t());
+    c.q_cmd(q);
+    c.reflex_tick(-1);
+    command_->write(&c);
+  }
+
+  ndds::Node node_;
+  ndds::fdds::DataReader* control_;
+  ndds::fdds::DataReader* sensor_;
+  ndds::fdds::DataWriter* command_;
+  ndds::fdds::DataReader* reflex_;  // not used: the body reflex is ready once every leg reads its reflex
+  ndds::StatusPublisher status_;
+  bool ready_ = false;
+  std::chrono::steady_clock::time_point last_assert_{};
+  std::uint64_t run_ = 0;
+  long answered_ = -1;
+};
+
+// The number after "key": in text (summary.json's flat objects), or -1.
+long json_count(const std::string& text, const std::string& key) {
+  const auto k = text.find("\"" + key + "\"");
+  if (k == std::string::npos) return -1;
+  return std::stol(text.substr(text.find(':', k) + 1));
+}
+
+}  // namespace
+
+// A leg whose controller answers non-finite, out-of-range and stale commands: the plant holds the leg's last good
+// set point at a non-finite one (Plant tests show it is exactly as if that one had been sent again) and clamps
+// one beyond a joint's range; the stale ones are ignored; each is counted in summary.json, and the run completes.
+TEST(MalformedSamples, ALegAnsweringNonFiniteOutOfRangeOrStaleCommandsIsRefusedClampedAndCounted) {
+  const int domain = test_domain(25);
+  const std::string d = std::to_string(domain), dir = fresh_dir("bad_leg");
+  BadLeg bad(domain);
+  std::vector<Proc> procs;
+  procs.push_back(start({kBin + "/simulator", "--domain", d}, ::testing::TempDir() + "/bad_leg_sim.txt"));
+  procs.push_back(start({kBin + "/body_reflex", "--domain", d}, ::testing::TempDir() + "/bad_leg_br.txt"));
+  for (const char* leg : {"RH", "LF", "LH"})
+    procs.push_back(start({kBin + "/leg_controller", "--leg", leg, "--domain", d},
+                          ::testing::TempDir() + "/bad_leg_" + leg + ".txt"));
+  auto argv = orchestrator_run("dds", dir, domain, {"duration=3", "hold_until=1"});
+  argv.push_back("--attach");
+  const Proc orch = start(argv, ::testing::TempDir() + "/bad_leg_orch.txt");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);  // a hang only
+  int st = -1;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (waitpid(orch.pid, &st, WNOHANG) == orch.pid) break;
+    st = -1;
+    bad.poll();
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  if (st == -1) kill_group(orch);
+  for (const auto& p : procs) {  // they leave on the run's STOP
+    const int pst = wait_exit(p, std::chrono::seconds(10));
+    if (pst == -1) kill_group(p);
+  }
+  ASSERT_TRUE(st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0) << slurp(orch.out);
+  const std::string summary = slurp(dir + "/summary.json");
+  EXPECT_EQ(json_count(summary, "refused"), bad.nonfinite) << summary;  // each answered a tick and was used
+  EXPECT_GE(json_count(summary, "clamped"), bad.beyond) << summary;
+  EXPECT_EQ(json_count(summary, "stale"), bad.stale) << summary;
+  EXPECT_EQ(json_count(summary, "foreign"), 0) << summary;
+  EXPECT_EQ(bad.nonfinite, 36);  // ticks 1, 6, ..., 176 of the 180
+  // The plant stayed finite throughout: every column is, but the commands as RF sent them (q_cmd1-3).
+  std::ifstream f(dir + "/telemetry.csv");
+  std::string line;
+  std::getline(f, line);
+  std::vector<bool> sent_by_leg;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) sent_by_leg.push_back(c.rfind("RF_q_cmd", 0) == 0);
+  long rows = 0;
+  while (std::getline(f, line)) {
+    ++rows;
+    std::stringstream ls(line);
+    std::size_t k = 0;
+    for (std::string c; std::getline(ls, c, ','); ++k)
+      if (k > 2 && !sent_by_leg.at(k)) {
+        ASSERT_TRUE(std::isfinite(std::stod(c))) << "row " << rows << " column " << k;
+      }
+  }
+  EXPECT_EQ(rows, 180);
 }

@@ -231,3 +231,179 @@ TEST(Faults, FaultLegScenarioSeesTheLossAndTheRejoinAndCompletes) {
   std::cout << "RF seen lost after " << detection << " ms; rejoined at " << rejoin << " s; recovered "
             << first_fault_field(summary, "recovered") << ", fell " << first_fault_field(summary, "fell") << "\n";
 }
+
+namespace {
+
+// True once pid has exited (gone, or a zombie not yet reaped by whoever adopted it).
+bool process_gone(pid_t pid) {
+  const std::string stat = slurp("/proc/" + std::to_string(pid) + "/stat");
+  if (stat.empty()) return true;
+  const auto close = stat.rfind(')');
+  return close != std::string::npos && stat.size() > close + 2 && stat[close + 2] == 'Z';
+}
+
+bool wait_gone(const std::vector<pid_t>& pids, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!std::all_of(pids.begin(), pids.end(), process_gone)) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(10ms);
+  }
+  return true;
+}
+
+// The six processes the orchestrator `orch` started, once every one is there (at most 30 s).
+std::vector<pid_t> run_processes(const Proc& orch) {
+  std::vector<pid_t> pids;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (std::chrono::steady_clock::now() < deadline) {
+    pids.clear();
+    for (const char* needle : {"/simulator ", "/body_reflex ", "--leg RF", "--leg RH", "--leg LF", "--leg LH"})
+      if (const pid_t p = child_with(orch.pid, needle); p > 0) pids.push_back(p);
+    if (pids.size() == 6) break;
+    std::this_thread::sleep_for(10ms);
+  }
+  return pids;
+}
+
+// Waits until telemetry.csv in dir has at least `rows` rows (at most 60 s); the number it has.
+std::size_t wait_rows(const std::string& dir, std::size_t rows) {
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  std::size_t n = 0;
+  while (std::chrono::steady_clock::now() < deadline && (n = rows_without_loop_us(dir + "/telemetry.csv").size()) < rows + 1)
+    std::this_thread::sleep_for(10ms);
+  return n > 0 ? n - 1 : 0;
+}
+
+// Every line of telemetry.csv after the header has the header's number of columns; returns the rows.
+std::size_t whole_rows(const std::string& path) {
+  std::ifstream f(path);
+  std::string header;
+  std::getline(f, header);
+  const auto columns = std::count(header.begin(), header.end(), ',');
+  std::size_t rows = 0;
+  for (std::string line; std::getline(f, line); ++rows)
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns) << path << " row " << rows;
+  return rows;
+}
+
+// Whether the run's domain lock is free again (the orchestrator that held it has gone).
+bool domain_lock_free(int domain) {
+  const std::string path = "/tmp/neuroloco-domain-" + std::to_string(domain) + ".lock";
+  const int fd = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
+  if (fd < 0) return true;
+  const bool free = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+  ::close(fd);
+  return free;
+}
+
+}  // namespace
+
+// The simulator killed mid-run: the orchestrator ends the run at once, marks it incomplete in summary.json with the
+// reason, keeps every row recorded, and leaves no process, lock or shared-memory file behind (the processes talk
+// over UDP alone, and none of them maps one).
+TEST(Faults, KilledSimulatorEndsTheRunIncompleteKeepingItsRows) {
+  const int domain = test_domain(15);
+  const std::string dir = fresh_dir("sim_killed");
+  const Proc orch = start(orchestrator_run("dds", dir, domain, {"duration=120", "hold_until=1"}),
+                          ::testing::TempDir() + "/sim_killed.txt");
+  const std::vector<pid_t> pids = run_processes(orch);
+  ASSERT_EQ(pids.size(), 6u) << slurp(orch.out);
+  ASSERT_GE(wait_rows(dir, 120), 120u) << slurp(orch.out);
+  for (const pid_t p : pids) EXPECT_EQ(footprint(p).shm_maps, 0) << "pid " << p << " maps a /dev/shm file";
+  kill(pids[0], SIGKILL);  // the simulator
+  const int st = wait_exit(orch, 30s);
+  if (st == -1) kill_group(orch);
+  ASSERT_NE(st, -1) << "the orchestrator did not end the run within 30 s of the simulator's death";
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 1) << slurp(orch.out);
+  EXPECT_NE(slurp(orch.out).find("simulator was killed by signal 9"), std::string::npos) << slurp(orch.out);
+  EXPECT_TRUE(wait_gone(pids, 10s)) << "a process of the run outlived it";
+  EXPECT_TRUE(domain_lock_free(domain));
+  const std::string summary = slurp(dir + "/summary.json");
+  EXPECT_NE(summary.find("\"completed\": false"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("simulator was killed by signal 9"), std::string::npos) << summary;
+  const std::size_t rows = whole_rows(dir + "/telemetry.csv");
+  EXPECT_GE(rows, 120u);
+  EXPECT_NE(summary.find("\"ticks\": " + std::to_string(rows)), std::string::npos) << summary;
+}
+
+// The orchestrator killed with SIGKILL (nothing of its own runs after it): every process it started exits
+// within a bounded time (each asked the kernel to be told of its parent's death), and the next run on the same
+// machine and domain starts cleanly and completes.
+TEST(Faults, KilledOrchestratorTakesItsProcessesWithItAndTheNextRunIsClean) {
+  const int domain = test_domain(16);
+  const std::string dir = fresh_dir("orch_killed");
+  const Proc orch = start(orchestrator_run("dds", dir, domain, {"duration=120", "hold_until=1"}),
+                          ::testing::TempDir() + "/orch_killed.txt");
+  const std::vector<pid_t> pids = run_processes(orch);
+  ASSERT_EQ(pids.size(), 6u) << slurp(orch.out);
+  ASSERT_GE(wait_rows(dir, 60), 60u) << slurp(orch.out);
+  kill(orch.pid, SIGKILL);
+  int st = 0;
+  waitpid(orch.pid, &st, 0);
+  EXPECT_TRUE(wait_gone(pids, 10s)) << "a process of the run outlived its orchestrator by 10 s";
+  EXPECT_GE(whole_rows(dir + "/telemetry.csv"), 60u);
+  std::string log;
+  const std::string next = fresh_dir("after_orch_killed");
+  ASSERT_EQ(run(orchestrator_run("dds", next, domain, {"duration=3", "hold_until=1"}), &log), 0) << log;
+  EXPECT_EQ(whole_rows(next + "/telemetry.csv"), 180u);
+}
+
+// A second controller of one leg joining a running run (started by hand, or by a compose mistake): the simulator
+// refuses its commands and records it; the leg's own controller goes on alone, so the run equals the
+// in-process run value for value.
+TEST(Faults, ASecondControllerOfALegIsRefusedAndRecorded) {
+  const int domain = test_domain(17);
+  const std::vector<std::string> sets{"duration=120", "hold_until=1"};
+  const std::string dir = fresh_dir("dup_dds"), inp = fresh_dir("dup_inproc");
+  const Proc orch = start(orchestrator_run("dds", dir, domain, sets), ::testing::TempDir() + "/dup_orch.txt");
+  ASSERT_GE(wait_rows(dir, 100), 100u) << slurp(orch.out);
+  const Proc dup = start({kBin + "/leg_controller", "--leg", "RF", "--domain", std::to_string(domain)},
+                         ::testing::TempDir() + "/dup_leg.txt");
+  const bool seen = wait_for_text(dir + "/events.csv", ",duplicate_controller,RF", 60s);
+  const int st = wait_exit(orch, 5min);
+  if (st == -1) kill_group(orch);
+  const int dst = wait_exit(dup, 10s);  // it joined the run, and leaves on its STOP
+  if (dst == -1) kill_group(dup);
+  ASSERT_TRUE(seen) << "no duplicate_controller event: " << slurp(dir + "/events.csv") << slurp(dup.out);
+  ASSERT_TRUE(st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0) << slurp(orch.out);
+  const std::string summary = slurp(dir + "/summary.json");
+  const auto k = summary.find("\"foreign\": ");
+  ASSERT_NE(k, std::string::npos) << summary;
+  EXPECT_GT(std::stol(summary.substr(k + 11)), 0) << summary;
+  std::string log;
+  ASSERT_EQ(run(orchestrator_run("inprocess", inp, domain, sets), &log), 0) << log;
+  const auto a = rows_without_loop_us(dir + "/telemetry.csv"), b = rows_without_loop_us(inp + "/telemetry.csv");
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "first difference at line " << i + 1;
+}
+
+// The disk fills while the telemetry is written (a 256 KiB file system of the test's own, in a mount namespace):
+// the run ends with a clear error and a non-zero exit, and telemetry.csv holds whole rows only, in-process and over
+// DDS. Skipped where the test may not make a mount namespace.
+TEST(Faults, AFullDiskEndsTheRunWithAClearErrorAndWholeRows) {
+  const std::string probe = fresh_dir("mount_probe");
+  fs::create_directories(probe);
+  if (run({"/usr/bin/unshare", "-m", "/bin/sh", "-c", "mount -t tmpfs -o size=64k nl '" + probe + "'"}) != 0)
+    GTEST_SKIP() << "cannot mount a file system of the test's own in a mount namespace here (unshare -m)";
+  for (const char* mode : {"inprocess", "dds"}) {
+    const std::string small = fresh_dir(std::string("full_") + mode), kept = fresh_dir(std::string("kept_") + mode);
+    fs::create_directories(small);
+    fs::create_directories(kept);
+    const auto argv = orchestrator_run(mode, small + "/run", test_domain(18), {"duration=120", "hold_until=1"});
+    std::string cmd;
+    for (const auto& a : argv) cmd += "'" + a + "' ";
+    // In the namespace: the small file system, the run on it, then what it left copied out before it goes.
+    const std::string script = "mount -t tmpfs -o size=256k nl '" + small + "' || exit 99; " + cmd + "> '" + kept +
+                               "/out.txt' 2>&1; echo $? > '" + kept + "/rc'; cp '" + small + "/run/telemetry.csv' '" +
+                               kept + "/'; exit 0";
+    ASSERT_EQ(run({"/usr/bin/unshare", "-m", "/bin/sh", "-c", script}), 0) << mode;
+    const std::string out = slurp(kept + "/out.txt");
+    EXPECT_EQ(slurp(kept + "/rc"), "1\n") << mode << ": " << out;
+    EXPECT_NE(out.find("cannot write " + small + "/run/"), std::string::npos) << mode << ": " << out;
+    EXPECT_NE(out.find(": No space left on device"), std::string::npos) << mode << ": " << out;
+    const std::size_t rows = whole_rows(kept + "/telemetry.csv");
+    EXPECT_GT(rows, 20u) << mode;
+    EXPECT_LT(rows, 120u * 60u) << mode;
+    std::cout << mode << ": the disk filled after " << rows << " rows\n";
+  }
+}

@@ -99,10 +99,13 @@ class Node {
 
 // Takes the oldest unread valid sample; false if there is none.
 template <class T>
-bool take_one(fdds::DataReader* reader, T& out) {
+bool take_one(fdds::DataReader* reader, T& out, fdds::InstanceHandle_t* writer = nullptr) {
   fdds::SampleInfo info;
   while (reader->take_next_sample(&out, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
-    if (info.valid_data) return true;
+    if (info.valid_data) {
+      if (writer) *writer = info.publication_handle;  // which writer sent it
+      return true;
+    }
   return false;
 }
 

@@ -114,7 +114,8 @@ RunTiming run_inprocess(const Scenario& scenario, const RunSinks& sinks) {
   policy.measure_loop = false;                            // loop_us is the DDS round trip's; 0 here
   const TickStats st = run_ticks(s, plant, transport, policy, {sinks.row, sinks.event, sinks.progress, {}});
   const auto t2 = clock::now();
-  return {std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(), st.ticks};
+  return {std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(), st.ticks,
+          st.commands};
 }
 
 }  // namespace neuroloco

@@ -63,7 +63,9 @@ std::string telemetry_header();  // the header row (no newline)
 // Appends one CSV row (with its newline) to `out`.
 void append_csv_row(std::string& out, const TelemetryRecord& r);
 
-// Appends rows to a file, flushing each one, so a reader (or a crash) sees every full row written.
+// Appends rows to a file, each written at once, so a reader (or a crash) sees every full row written. A write
+// that fails (the disk full, a quota) throws std::runtime_error naming the file and the cause, and leaves the file
+// as it was before that write: whole rows only, every one parseable.
 class CsvFile {
  public:
   CsvFile() = default;
@@ -73,7 +75,9 @@ class CsvFile {
   CsvFile& operator=(const CsvFile&) = delete;
   CsvFile& operator=(CsvFile&& o) noexcept {
     std::swap(path_, o.path_);
-    std::swap(f_, o.f_);
+    std::swap(fd_, o.fd_);
+    std::swap(size_, o.size_);
+    std::swap(rows_, o.rows_);
     return *this;
   }
   void write_line(const std::string& line);  // line without its newline
@@ -82,7 +86,9 @@ class CsvFile {
 
  private:
   std::string path_;
-  std::FILE* f_ = nullptr;
+  int fd_ = -1;
+  long long size_ = 0;  // bytes of whole rows in the file
+  long rows_ = 0;       // lines written, the header included
 };
 
 // events.csv: t,kind,detail,wall_ns (simulated time; CLOCK_REALTIME ns when it happened, see wall_ns())

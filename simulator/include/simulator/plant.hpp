@@ -80,7 +80,8 @@ class Plant {
   double physics_step() const;   // s
   double control_period() const; // s
   double total_mass() const;     // kg, of the built model
-  long rejected_set_points() const;
+  long rejected_set_points() const;  // a leg's set point at a control period: non-finite, the last one held
+  long clamped_set_points() const;   // a leg's set point at a control period: outside a joint's range, clamped
   const PlantParams& params() const;
   const TerrainParams& terrain() const;
 

@@ -75,6 +75,14 @@ struct TickSinks {
   std::function<bool()> stop;              // true: end the run now (interrupted)
 };
 
+// What became of the legs' commands over a run (summary.json, timing.commands).
+struct CommandCounts {
+  long refused = 0;   // set points not applied at a tick, being non-finite: the leg's last good one was held
+  long clamped = 0;   // set points outside a joint's range, clamped into it
+  long stale = 0;     // DDS: commands older than one already used (a late sample), ignored
+  long foreign = 0;   // DDS: commands from a second controller of a leg, refused (event duplicate_controller)
+};
+
 struct TickStats {
   long ticks = 0;       // ticks run
   bool interrupted = false;
@@ -83,6 +91,7 @@ struct TickStats {
   long overruns = 0;    // realtime: ticks that ran into the next one's period
   long resends = 0;     // lockstep: sensors sent again to a silent leg
   std::vector<double> jitter_us;  // realtime: each tick's start after its due time
+  CommandCounts commands;         // refused and clamped (the plant's); the transport adds stale and foreign
 };
 
 // Runs the scenario's ticks on `plant`.

@@ -8,6 +8,7 @@
 
 #include "scenario/scenario.hpp"
 #include "scenario/telemetry.hpp"
+#include "simulator/tick_loop.hpp"
 
 namespace neuroloco {
 
@@ -21,6 +22,7 @@ struct RunTiming {
   double startup_s = 0;  // building the plant and controllers
   double wall_s = 0;     // the ticks themselves
   long ticks = 0;
+  CommandCounts commands;  // what became of the legs' commands (refused, clamped)
 };
 
 RunTiming run_inprocess(const Scenario& s, const RunSinks& sinks);
