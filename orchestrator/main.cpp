@@ -272,8 +272,8 @@ int bench_security(double duration, int runs) {
       RunOptions ro;
       ro.scenario = (fs::path(NEUROLOCO_SOURCE_DIR) / "scenarios" / "flat.yaml").string();
       ro.out = std::string(tmp) + "/r" + std::to_string(k) + (on ? "on" : "off");
-      ro.sets = {"duration=" + std::to_string(duration), "timing=lockstep",
-                 std::string("security.enabled=") + (on ? "true" : "false")};
+      ro.sets = {"duration=" + std::to_string(duration), "hold_until=" + std::to_string(std::min(4.0, duration / 2)),
+                 "timing=lockstep", std::string("security.enabled=") + (on ? "true" : "false")};
       ro.report = false;
       ro.quiet = true;
       if (run_command(ro) != 0) {
