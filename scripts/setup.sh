@@ -11,6 +11,7 @@ packages=(
   libgtest-dev                                               # tests
   libyaml-cpp-dev libcli11-dev                               # scenario files, command lines
   python3 python3-matplotlib python3-numpy python3-yaml      # analysis and figures
+  python3-distributed                                        # Dask distributed: orchestrator sweep (docs/sweeps.md)
   libjs-three                                                # three.js, inlined into the 3-D replay page
   valgrind                                                   # instruction counts (callgrind)
   openssl                                                    # DDS Security certificates (scripts/make_certs.sh)
