@@ -318,6 +318,23 @@ int report_command(const std::vector<std::string>& dirs, const std::string& out,
   return 1;
 }
 
+// `orchestrator sweep SWEEP.yaml`: many runs of a scenario on Dask distributed, tabulated (tools/sweep.py, which runs
+// each as `orchestrator run` on a worker; docs/sweeps.md).
+int sweep_command(const std::string& file, int workers, const std::string& scheduler, const std::string& out) {
+  const fs::path script = fs::path(NEUROLOCO_SOURCE_DIR) / "tools" / "sweep.py";
+  std::vector<std::string> argv{"/usr/bin/python3", script.string(), file, "--orchestrator",
+                                (bin_dir() / "orchestrator").string()};
+  if (workers > 0) argv.insert(argv.end(), {"--workers", std::to_string(workers)});
+  if (!scheduler.empty()) argv.insert(argv.end(), {"--scheduler", scheduler});
+  if (!out.empty()) argv.insert(argv.end(), {"--out", out});
+  std::vector<char*> a;
+  for (auto& s : argv) a.push_back(s.data());
+  a.push_back(nullptr);
+  execv(a[0], a.data());
+  std::cerr << "orchestrator: cannot run " << argv[0] << " " << script << ": " << std::strerror(errno) << "\n";
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -357,6 +374,16 @@ int main(int argc, char** argv) {
   bool report_video = false;
   report->add_flag("--video", report_video,
                    "also render each replay page to replay.mp4 (headless chromium and ffmpeg; docs/replay.md)");
+  std::string sweep_file, sweep_scheduler, sweep_out;
+  int sweep_workers = 0;
+  auto* sweep = app.add_subcommand("sweep", "many runs of a scenario over a grid of keys and seeds, on Dask "
+                                            "distributed, tabulated in one results.csv (docs/sweeps.md)");
+  sweep->add_option("sweep_file", sweep_file, "sweep file (sweeps/flat_mi.yaml, ...)")->required()->check(CLI::ExistingFile);
+  sweep->add_option("--workers", sweep_workers, "worker processes of the local cluster (default: one per core)")
+      ->check(CLI::Range(1, 1024));
+  sweep->add_option("--scheduler", sweep_scheduler,
+                    "run on the Dask cluster of this scheduler (tcp://HOST:8786), whose workers share --out");
+  sweep->add_option("--out", sweep_out, "the sweep's folder (default: runs/sweep-<name of the sweep file>)");
   auto* bench = app.add_subcommand("bench", "benchmarks of the middleware's part");
   bench->require_subcommand(1);
   BenchOptions b;
@@ -392,7 +419,7 @@ int main(int argc, char** argv) {
     try {
       app.get_subcommand(argv[1]);
     } catch (const CLI::OptionNotFound&) {
-      std::cerr << "orchestrator: unknown command '" << argv[1] << "' (run, report or bench; --help lists them)\n";
+      std::cerr << "orchestrator: unknown command '" << argv[1] << "' (run, report, sweep or bench; --help lists them)\n";
       return kUsageError;
     }
   }
@@ -408,6 +435,7 @@ int main(int argc, char** argv) {
   }
   if (run->parsed()) return run_command(o);
   if (report->parsed()) return report_command(report_dirs, report_out, report_video);
+  if (sweep->parsed()) return sweep_command(sweep_file, sweep_workers, sweep_scheduler, sweep_out);
   if (echo->parsed()) return bench_echo(echo_domain, echo_transport);
   if (rate->parsed()) return bench_rate(rate_duration, rate_start, rate_steps, rate_load);
   if (security->parsed()) return bench_security(security_duration, security_runs);

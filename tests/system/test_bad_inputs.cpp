@@ -54,6 +54,8 @@ TEST(BadCommandLine, TheOrchestratorRefusesBadFlagsBeforeStartingAnything) {
            {{orch, "run", flat, "--out", dir, "--set", "nosuch.key=1"}, {"nosuch"}},
            {{orch, "run", flat, "--out", dir, "--mode", "inprocess", "--timing", "realtime"}, {"realtime", "--mode dds"}},
            {{orch, "report", "/nonexistent/run"}, {"/nonexistent/run"}},
+           {{orch, "sweep", "/nonexistent/sweep.yaml", "--out", dir}, {"/nonexistent/sweep.yaml"}},
+           {{orch, "sweep", kSrc + "/sweeps/flat_mi.yaml", "--out", dir, "--workers", "0"}, {"--workers", "0"}},
        })
     expect_refused(r);
   EXPECT_FALSE(fs::exists(dir)) << "a refused command line made a run directory";
