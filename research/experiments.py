@@ -2,22 +2,25 @@
 """The tables and figures of docs/experiments.md, from runs made here.
 
 Usage (Debian's /usr/bin/python3; the build's orchestrator, analyze_run and tools/report.py):
-  research/experiments.py OUT_DIR [--seeds 1-10] [--orchestrator build/bin/orchestrator]
+  research/experiments.py OUT_DIR [--seeds 1-10] [--orchestrator build/bin/orchestrator] [--workers N]
                        [--only flat,attractor,obstacle]
 
-Experiment 1 (scenarios/flat.yaml), every run in-process lockstep (value for value the DDS lockstep run: tested in
-tests/system), one run per seed (a seed N sets seed=N and plant.noise.seed=N):
+Each part is a sweep file of sweeps/ run by `orchestrator sweep` (docs/sweeps.md) with the seeds asked for (a seed N
+sets seed=N and plant.noise.seed=N), into OUT_DIR/<part>/ (the sweep file used: OUT_DIR/<part>.yaml); the tables are
+made from its results.csv.
+Experiment 1 (sweeps/experiments_flat.yaml, scenarios/flat.yaml), every run in-process lockstep (value for value the
+DDS lockstep run: tested in tests/system):
   - the defaults from the in-phase start at the physics step as given and halved (plant.substeps 12 and 24);
   - the learner against a fixed gain (controller.learning=0, fixed_gamma 0.15), from in phase and from random
     CPG phases (cpg_start=random, 24 s: 20 s after the drop);
   - MI from 0.04 to 0.12 in steps of 0.02;
-  - is the walk an attractor at all (--only attractor): open loop (fixed gain 0) from patterned CPG starts, and
-    the robot walked in the paper's walk (cpg_start=ds_walk, 4 s open loop after the drop, 26 s runs) before a
-    fixed gain from 0 to 0.2, or the learner, comes on.
-Experiment 2 (scenarios/obstacle.yaml): each seed with and without the reflexes (reflex.enabled=false), and the
-figures of seed 1 side by side (tools/report.py).
-Writes OUT_DIR/experiments.md (the tables) and OUT_DIR/*/ (the runs; research/tune/sweep.py reuses finished ones,
-so a second call only redraws). Takes a few minutes (a 20 s run takes about 1 s).
+  - is the walk an attractor at all (--only attractor, sweeps/experiments_attractor.yaml): open loop (fixed gain 0)
+    from patterned CPG starts, and the robot walked in the paper's walk (cpg_start=ds_walk, 4 s open loop after the
+    drop, 26 s runs) before a fixed gain from 0 to 0.2, or the learner, comes on.
+Experiment 2 (sweeps/experiments_obstacle.yaml, scenarios/obstacle.yaml): each seed with and without the reflexes
+(reflex.enabled=false), and the figures of seed 1 side by side (tools/report.py).
+Writes OUT_DIR/experiments.md (the tables) and the sweeps' folders (a second call reuses their completed runs, so it
+only redraws). Takes a few minutes (a 20 s run takes about 1 s).
 """
 import argparse
 import csv
@@ -27,6 +30,8 @@ import os
 import subprocess
 import sys
 
+import yaml
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(REPO, "tools"))
@@ -34,19 +39,47 @@ from telemetry import LEGS  # noqa: E402  (the project's one leg order)
 PY = "/usr/bin/python3"
 
 
-def sweep(out, name, seeds, sets=(), grid=None, scenario="scenarios/flat.yaml"):
-    """One research/tune/sweep.py call; returns its per-run rows (table.csv)."""
-    d = os.path.join(out, name)
-    cmd = [PY, os.path.join(HERE, "tune", "sweep.py"), d, "--scenario", os.path.join(REPO, scenario),
-           "--seeds", seeds, "--jobs", "1", "--quiet"]
-    for s in sets:
-        cmd += ["--set", s]
-    if grid:
-        cmd += ["--grid", grid]
-    print(f"experiments: {name} ({' '.join(sets)}{' ' + grid if grid else ''}, seeds {seeds})", flush=True)
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    with open(os.path.join(d, "table.csv")) as f:
-        return list(csv.DictReader(f))
+def parse_seeds(text):
+    """1-10 or 1,3,5."""
+    out = []
+    for part in text.split(","):
+        lo, _, hi = part.partition("-")
+        out += list(range(int(lo), int(hi or lo) + 1))
+    return out
+
+
+def sweep(out, part, seeds, orch, workers):
+    """sweeps/experiments_<part>.yaml with these seeds, run by `orchestrator sweep` into OUT/<part>; its rows
+    (results.csv), each with the names the tables use (legacy)."""
+    with open(os.path.join(REPO, "sweeps", f"experiments_{part}.yaml")) as fh:
+        spec = yaml.safe_load(fh)
+    spec["base"], spec["seeds"] = os.path.join(REPO, spec["base"]), seeds
+    path = os.path.join(out, f"{part}.yaml")
+    with open(path, "w") as fh:
+        yaml.safe_dump(spec, fh, sort_keys=False)
+    print(f"experiments: {part} ({path}, seeds {','.join(map(str, seeds))})", flush=True)
+    cmd = [orch, "sweep", path, "--out", os.path.join(out, part)] + (["--workers", str(workers)] if workers else [])
+    if subprocess.run(cmd, stdout=subprocess.DEVNULL).returncode not in (0, 1):  # 1: a run failed, still tabulated
+        sys.exit(f"experiments: {' '.join(cmd)} failed")
+    with open(os.path.join(out, part, "results.csv"), newline="") as fh:
+        return [legacy(r) for r in csv.DictReader(fh)]
+
+
+def legacy(r):
+    """A results.csv row with the short names of the tables (those of research/tune/sweep.py's table.csv) added."""
+    g = {"label": r.get("case", r["label"]), "name": r.get("gait.name", ""), "conv": r.get("gait.converged", ""),
+         "t_conv": r.get("gait.convergence_time_s", ""), "stride_RF": r.get("gait.stride_s.RF", ""),
+         "speed": r.get("motion.speed_last5_mps", ""), "fell": r.get("stability.fell", ""),
+         "t_fall": r.get("stability.fall_time_s", "")}
+    for L in ("RH", "LF", "LH"):
+        g[f"ph_{L}"] = r.get(f"gait.relative_phase.{L}.mean", "")
+        g[f"sd_{L}"] = r.get(f"gait.relative_phase.{L}.std", "")
+    for L in LEGS:
+        g[f"duty_{L}"] = r.get(f"gait.duty_factor.{L}", "")
+        c = num(r.get(f"gait.swing_clearance_m.{L}"))
+        g[f"clr_{L}"] = "" if c is None else repr(1000 * c)
+        g[f"gam_{L}"] = r.get(f"learning.gamma_mean.{L}", "")
+    return {**r, **g}
 
 
 def num(v):
@@ -122,21 +155,13 @@ GROUP_HEAD = ["| arm | converged | within {w} s | fell | median t_conv (s) | gai
               "|---|---|---|---|---|---|---|---|---|"]
 
 
-def obstacle(out, seeds, orch):
+def obstacle(out, seeds, orch, workers):
+    """Per seed, with and without the reflexes: (seed, "true"/"false", run folder, summary.json)."""
     rows = []
-    for s in seeds:
-        for reflex in ("true", "false"):
-            d = os.path.join(out, "obstacle", f"reflex_{reflex}_seed{s}")
-            if not os.path.exists(os.path.join(d, "summary.json")):
-                subprocess.run([orch, "run", os.path.join(REPO, "scenarios/obstacle.yaml"), "--mode", "inprocess",
-                                "--out", d, "--no-figures", "--set", f"seed={s}", "--set", f"plant.noise.seed={s}",
-                                "--set", f"reflex.enabled={reflex}"], check=True, stdout=subprocess.DEVNULL,
-                               stderr=subprocess.DEVNULL)
-            with open(os.path.join(d, "summary.json")) as fh:
-                sm = json.load(fh)
-            rows.append((s, reflex, d, sm))
-    print(f"experiments: obstacle, seeds {seeds}, with and without reflexes", flush=True)
-    return rows
+    for r in sweep(out, "obstacle", seeds, orch, workers):
+        with open(os.path.join(r["run_dir"], "summary.json")) as fh:
+            rows.append((int(r["seed"]), r["reflex.enabled"].lower(), r["run_dir"], json.load(fh)))
+    return sorted(rows, key=lambda x: (x[0], x[1] != "true"))
 
 
 def main():
@@ -144,21 +169,22 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--seeds", default="1-10")
     ap.add_argument("--orchestrator", default=os.path.join(REPO, "build", "bin", "orchestrator"))
+    ap.add_argument("--workers", type=int, help="local workers of each sweep (default: one per core)")
     ap.add_argument("--only", default="flat,attractor,obstacle")
     a = ap.parse_args()
-    os.environ.setdefault("TUNE_ORCH", a.orchestrator)
     if not os.access(a.orchestrator, os.X_OK):
         sys.exit(f"experiments: no orchestrator at {a.orchestrator} (build first: bash scripts/build.sh)")
     os.makedirs(a.out, exist_ok=True)
     md = ["# Experiments (generated by research/experiments.py)", ""]
     only = set(a.only.split(","))
+    seeds = parse_seeds(a.seeds)
     if "flat" in only:
-        steps = sweep(a.out, "steps", a.seeds, grid="plant.substeps=12,24")
-        rnd = sweep(a.out, "random", a.seeds, sets=["cpg_start=random", "duration=24"])
-        fixed = sweep(a.out, "fixed", a.seeds, sets=["controller.learning=0", "controller.fixed_gamma=0.15"])
-        fixed_rnd = sweep(a.out, "fixed_random", a.seeds, sets=["controller.learning=0", "controller.fixed_gamma=0.15",
-                                                                  "cpg_start=random", "duration=24"])
-        mi = sweep(a.out, "mi", a.seeds, grid="controller.MI=0.04,0.06,0.08,0.10,0.12")
+        flat = sweep(a.out, "flat", seeds, a.orchestrator, a.workers)
+        steps = [r for r in flat if r["label"].startswith("substeps=")]
+        rnd = [r for r in flat if r["label"] == "random"]
+        fixed = [r for r in flat if r["label"] == "fixed"]
+        fixed_rnd = [r for r in flat if r["label"] == "fixed_random"]
+        mi = [r for r in flat if r["label"].startswith("MI=")]
         s12 = [r for r in steps if r["label"] == "substeps=12"]
         s24 = [r for r in steps if r["label"] == "substeps=24"]
         md += ["## Experiment 1: arms", "", GROUP_HEAD[0].format(w=10), GROUP_HEAD[1],
@@ -177,13 +203,11 @@ def main():
                                    ("MI sweep", mi, "MI")):
             md += [f"### Per seed: {title}", ""] + per_seed_table(rows, label) + [""]
     if "attractor" in only:
-        open_loop = sweep(a.out, "open_loop", a.seeds, sets=["controller.learning=0", "controller.fixed_gamma=0"],
-                          grid="cpg_start=in_phase,trot,pace,ds_walk")
-        walked = ["cpg_start=ds_walk", "controller.walk_in_steps=240", "duration=26"]
+        attractor = sweep(a.out, "attractor", seeds, a.orchestrator, a.workers)
+        open_loop = [r for r in attractor if r["label"].startswith("cpg_start=")]
         gains = ("0", "0.02", "0.05", "0.08", "0.12", "0.15", "0.2")
-        fixed_in = sweep(a.out, "walked_in_fixed", a.seeds, sets=walked + ["controller.learning=0"],
-                         grid="controller.fixed_gamma=" + ",".join(gains))
-        learner_in = sweep(a.out, "walked_in_learner", a.seeds, sets=walked)
+        fixed_in = [r for r in attractor if r["label"].startswith("fixed_gamma=")]
+        learner_in = [r for r in attractor if r["label"] == "learner"]
         md += ["## Is the walk an attractor? (started in it)", "", GROUP_HEAD[0].format(w=10), GROUP_HEAD[1]]
         for start in ("in_phase", "trot", "pace", "ds_walk"):
             md.append(group_row(f"open loop (gain 0), start {start}",
@@ -193,9 +217,7 @@ def main():
                                 [r for r in fixed_in if r["label"] == f"fixed_gamma={g}"], 10))
         md += [group_row("walked in the walk, then the learner", learner_in, 10), ""]
     if "obstacle" in only:
-        lo, _, hi = a.seeds.partition("-")
-        seeds = list(range(int(lo), int(hi or lo) + 1))
-        rows = obstacle(a.out, seeds, a.orchestrator)
+        rows = obstacle(a.out, seeds, a.orchestrator, a.workers)
         md += ["## Experiment 2: obstacle", "",
                "| seed | reflexes | crossed (s after drop) | furthest x (m) | fell | stage reached | approach s | "
                "climb: max abs pitch | climb: pitch mean | climb: max abs yaw |", "|---|---|---|---|---|---|---|---|---|---|"]
