@@ -7,52 +7,69 @@ OUT/coordination.png.
 
 Usage (Debian's /usr/bin/python3 with matplotlib):
   research/coordination.py OUT [--delays 0,2,5,10,20,50] [--losses 0,1,5,10] [--set K=V]... [--orchestrator PATH]
+                           [--workers 1]
 
-Runs are one at a time (realtime runs must own the machine's time); an existing cell whose summary.json is there
-is reused (delete its folder to run it again). It takes about (duration + 3 s) per cell. For more seeds, run the
-grid once per seed (`--seed N --set seed=N --set plant.noise.seed=N`, its own OUT), then
+The grid is a sweep file, OUT/coordination.yaml (one case per cell, d<delay>_l<loss>: its `impair`; the default
+grid's is sweeps/coordination.yaml), run by `orchestrator sweep` (docs/sweeps.md) into OUT (the runs in OUT/runs/,
+its table OUT/results.csv); the tables are made from that table. Runs are one at a time (realtime runs must own the
+machine's time; --workers to change it); a completed cell is reused (delete its folder to run it again). It takes
+about (duration + 3 s) per cell. For more seeds, run the grid once per seed (`--seed N --set seed=N --set
+plant.noise.seed=N`, its own OUT), then
   research/coordination.py OUT --combine A/coordination.csv,B/coordination.csv,...
 writes OUT/coordination_seeds.md and OUT/coordination_seeds.png: per cell, how many seeds reached a stable gait,
 how many fell, and the median time.
 """
 import argparse
 import csv
-import json
 import math
 import os
 import subprocess
 import sys
-import time
+
+import yaml
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+COLUMNS = {"stable": "gait.converged", "convergence_s": "gait.convergence_time_s", "gait": "gait.name",
+           "nearest": "gait.nearest.name", "RH": "gait.relative_phase.RH.mean", "LF": "gait.relative_phase.LF.mean",
+           "LH": "gait.relative_phase.LH.mean", "speed_mps": "motion.speed_last5_mps", "fell": "stability.fell",
+           "late_commands": "timing.late_commands", "overruns": "timing.overruns", "loop_us_p50": "timing.loop_us_p50"}
 
 
-def run_cell(orch, out, delay, loss, sets, seed):
-    d = os.path.join(out, f"d{delay:g}_l{loss:g}")
-    summary = os.path.join(d, "summary.json")
-    if not os.path.exists(summary):
-        spec = f"delay_ms={delay:g},loss={loss / 100:g},seed={seed}"
-        argv = [orch, "run", os.path.join(ROOT, "scenarios", "flat.yaml"), "--timing", "realtime", "--out", d,
-                "--no-figures", "--set", "impair=" + ("" if delay == 0 and loss == 0 else spec)]
-        for s in sets:
-            argv += ["--set", s]
-        t0 = time.time()
-        p = subprocess.run(argv, capture_output=True, text=True)
-        if p.returncode != 0 and not os.path.exists(summary):
-            print(f"  delay {delay} ms, loss {loss} %: the run failed:\n{p.stderr[-2000:]}", file=sys.stderr)
-            return {"delay_ms": delay, "loss_pct": loss, "completed": False}
-        print(f"  delay {delay:g} ms, loss {loss:g} %: {time.time() - t0:.0f} s", file=sys.stderr)
-    s = json.load(open(summary))
-    g, m, st, t = s["gait"], s["motion"], s["stability"], s["timing"]
-    return {
-        "delay_ms": delay, "loss_pct": loss, "completed": True,
-        "stable": g["converged"], "convergence_s": g["convergence_time_s"], "gait": g["name"],
-        "nearest": g["nearest"]["name"],
-        "RH": g["relative_phase"]["RH"]["mean"], "LF": g["relative_phase"]["LF"]["mean"],
-        "LH": g["relative_phase"]["LH"]["mean"],
-        "speed_mps": m["speed_last5_mps"], "fell": st["fell"],
-        "late_commands": t["late_commands"], "overruns": t["overruns"], "loop_us_p50": t["loop_us_p50"],
-    }
+def sweep_file(delays, losses, sets, seed):
+    """The grid as a sweep file (text): one case per cell, its impairment (none for 0 ms and 0 %)."""
+    cases = {}
+    for loss in losses:
+        for delay in delays:
+            spec = f"delay_ms={delay:g},loss={loss / 100:g},seed={seed}"
+            cases[f"d{delay:g}_l{loss:g}"] = {"impair": "" if delay == 0 and loss == 0 else spec}
+    fixed = {"timing": "realtime"}
+    fixed.update(kv.split("=", 1) for kv in sets)
+    spec = {"base": "scenarios/flat.yaml", "mode": "dds", "set": fixed, "cases": cases}
+    return ("# The coordination grid of docs/coordination.md, as research/coordination.py writes it (its default grid:\n"
+            "# sweeps/coordination.yaml). One case per cell of delay (ms) x loss (%).\n" +
+            yaml.safe_dump(spec, sort_keys=False, width=120))
+
+
+def value(text):
+    """A results.csv cell as the JSON value it was."""
+    if text == "":
+        return None
+    if text in ("True", "False"):
+        return text == "True"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def cell_row(delay, loss, r):
+    """One cell of the tables from its results.csv row."""
+    if r["status"] != "ok":
+        print(f"  delay {delay} ms, loss {loss} %: the run failed: {r['log']}", file=sys.stderr)
+        return {"delay_ms": delay, "loss_pct": loss, "completed": False}
+    return {"delay_ms": delay, "loss_pct": loss, "completed": True, **{k: value(r[c]) for k, c in COLUMNS.items()}}
 
 
 def fmt(v, f="{:.2f}"):
@@ -69,6 +86,7 @@ def main():
     ap.add_argument("--set", action="append", default=[], dest="sets")
     ap.add_argument("--seed", type=int, default=1, help="seed of the impairment schedule")
     ap.add_argument("--orchestrator", default=os.path.join(ROOT, "build", "bin", "orchestrator"))
+    ap.add_argument("--workers", type=int, default=1, help="runs at a time (realtime runs must own the machine)")
     ap.add_argument("--combine", help="comma-separated coordination.csv files of one grid run with several seeds")
     a = ap.parse_args()
     if a.combine:
@@ -76,10 +94,15 @@ def main():
     delays = [float(x) for x in a.delays.split(",")]
     losses = [float(x) for x in a.losses.split(",")]
     os.makedirs(a.out, exist_ok=True)
-    rows = []
-    for loss in losses:
-        for delay in delays:
-            rows.append(run_cell(a.orchestrator, a.out, delay, loss, a.sets, a.seed))
+    path = os.path.join(a.out, "coordination.yaml")
+    with open(path, "w") as f:
+        f.write(sweep_file(delays, losses, a.sets, a.seed))
+    cmd = [a.orchestrator, "sweep", path, "--out", a.out, "--workers", str(a.workers)]
+    if subprocess.run(cmd, stdout=subprocess.DEVNULL).returncode not in (0, 1):  # 1: a run failed, still tabulated
+        sys.exit(f"coordination: {' '.join(cmd)} failed")
+    with open(os.path.join(a.out, "results.csv"), newline="") as f:
+        by_case = {r["case"]: r for r in csv.DictReader(f)}
+    rows = [cell_row(delay, loss, by_case[f"d{delay:g}_l{loss:g}"]) for loss in losses for delay in delays]
     keys = ["delay_ms", "loss_pct", "completed", "stable", "convergence_s", "gait", "nearest", "RH", "LF", "LH",
             "speed_mps", "fell", "late_commands", "overruns", "loop_us_p50"]
     with open(os.path.join(a.out, "coordination.csv"), "w", newline="") as f:
