@@ -147,11 +147,14 @@ def read_json(path):
         return None
 
 
+def completed(run_dir):
+    """The run directory's summary.json says the run completed."""
+    return ((read_json(os.path.join(run_dir, "summary.json")) or {}).get("timing") or {}).get("completed") is True
+
+
 def complete(run_dir, req):
     """The run directory holds a completed run made from `req`."""
-    summary = read_json(os.path.join(run_dir, "summary.json")) or {}
-    return (summary.get("timing") or {}).get("completed") is True and \
-        read_json(os.path.join(run_dir, "sweep_request.json")) == req
+    return completed(run_dir) and read_json(os.path.join(run_dir, "sweep_request.json")) == req
 
 
 def run_task(task):
@@ -177,8 +180,7 @@ def run_task(task):
         p = subprocess.run(["setpriv", "--pdeathsig", "KILL"] + argv, cwd=ROOT, capture_output=True, text=True,
                            stdin=subprocess.DEVNULL)
         log.append(f"attempt {attempt}: {' '.join(argv)}\nexit status {p.returncode}\n{p.stdout}{p.stderr}")
-        ok = p.returncode == 0 and (read_json(os.path.join(tmp, "summary.json")) or {}).get(
-            "timing", {}).get("completed") is True
+        ok = p.returncode == 0 and completed(tmp)
         if ok:
             break
     os.makedirs(tmp, exist_ok=True)
@@ -300,8 +302,9 @@ def draw(out, s, runs, rows):
 
 
 class Progress:
-    """done / running / failed and the time left, on stderr: one line redrawn on a terminal, else a line per
-    change. Updated from the Dask client's event thread (a task started) and its main thread (a task ended)."""
+    """done / running / failed and the time left, on stderr: one line redrawn on a terminal as runs start and end,
+    else a line per run ended. Updated from the Dask client's event thread (a task started) and its main thread (a
+    task ended)."""
 
     def __init__(self, total, skipped):
         self.total, self.skipped, self.done, self.failed = total, skipped, 0, 0
@@ -313,7 +316,8 @@ class Progress:
     def started(self, event):
         with self.lock:
             self.running[event[1]["slot"]] = event[1]["label"]
-            self.show()
+            if self.tty:
+                self.show()
 
     def ended(self, label, ok):
         with self.lock:
