@@ -98,32 +98,28 @@ def load_sweep(path):
 
 def plan(s):
     """Every run of the sweep: its label, case, varied values, seed and --set overrides (KEY=VALUE, in order)."""
-    sampled = "sample" in s
-    if sampled:
+    # Each point: the values of its varied keys, and its part of the runs' labels.
+    if "sample" in s:
         rng = random.Random(s["sample"].get("seed", 1))
-        ranges = s["sample"]["ranges"]
-        points = [[("sample", f"{i:03d}", None)] + [(k, rng.uniform(lo, hi), k) for k, (lo, hi) in ranges.items()]
-                  for i in range(s["sample"]["n"])]
+        points = []
+        for i in range(s["sample"]["n"]):
+            values = {k: rng.uniform(lo, hi) for k, (lo, hi) in s["sample"]["ranges"].items()}
+            # A sampled value is shortened in the label (the sample's number keeps labels apart).
+            points.append((values, [f"sample={i:03d}"] + [f"{k}={v:.4g}" for k, v in values.items()]))
     else:
         vary = s.get("vary") or {}
-        points = [[(k, v, k) for k, v in zip(vary, combo)] for combo in itertools.product(*vary.values())]
-    cases = s.get("cases") or {None: {}}
+        points = [(values, [f"{k}={value_text(v)}" for k, v in values.items()])
+                  for values in (dict(zip(vary, combo)) for combo in itertools.product(*vary.values()))]
     runs = []
-    for case, overrides in cases.items():
-        for point in points:
+    for case, overrides in (s.get("cases") or {None: {}}).items():
+        for values, names in points:
             for seed in s.get("seeds") or [None]:
-                sets = dict(s.get("set") or {})
-                sets.update(overrides or {})
-                sets.update({k: v for _, v, k in point if k})
+                sets = {**(s.get("set") or {}), **(overrides or {}), **values}
                 if seed is not None:
                     sets.update({"seed": seed, "plant.noise.seed": seed})
-                # A sampled value is shortened in the label (the sample's number keeps labels apart).
-                parts = ([str(case)] if case is not None else []) + \
-                        [f"{n}={v:.4g}" if sampled and isinstance(v, float) else f"{n}={value_text(v)}"
-                         for n, v, _ in point] + ([f"s{seed}"] if seed is not None else [])
+                parts = ([str(case)] if case is not None else []) + names + ([f"s{seed}"] if seed is not None else [])
                 label = "".join(c if c.isalnum() or c in "._=,+-" else "_" for c in ",".join(parts) or "base")
-                runs.append({"label": label, "case": case, "seed": seed,
-                             "vary": {k: v for _, v, k in point if k},
+                runs.append({"label": label, "case": case, "seed": seed, "vary": values,
                              "sets": [f"{k}={value_text(v)}" for k, v in sets.items()]})
     labels = [r["label"] for r in runs]
     if len(set(labels)) != len(labels):
