@@ -8,6 +8,7 @@ Usage: test_sweep.py --orchestrator build/bin/orchestrator --work DIR CASE
                 one value runs only the new points
   WorkerKilled  a worker of the cluster (--scheduler) killed once a task has started: every run completes
   FailedRun     a run that cannot complete is tried twice, recorded as failed with its log, and the sweep goes on
+  Sample        `sample` draws n seeded points within the ranges, which the runs resolve as drawn
   BadSweepFile  a sweep file with an unknown key is refused with exit status 2 before anything runs
 Exits 77 (skipped) without python3-distributed.
 """
@@ -179,6 +180,25 @@ def failed_run(a):
     check(by["5"]["log"] in p.stderr, "the failed run's log is named")
 
 
+def sample(a):
+    out = os.path.join(a.work, "sample")
+    shutil.rmtree(out, ignore_errors=True)
+    ranges = {"controller.MI": [0.08, 0.12], "reflex.roll_gain": [0.0, 0.3]}
+    path = os.path.join(a.work, "sample.yaml")
+    with open(path, "w") as f:
+        json.dump({"base": os.path.join(ROOT, "scenarios", "flat.yaml"), "sample": {"n": 3, "seed": 4, "ranges": ranges},
+                   "seeds": [1], "set": FIXED}, f)
+    p = run([a.orchestrator, "sweep", path, "--workers", "1", "--out", out])
+    check(p.returncode == 0 and "3 runs: 3 ran" in p.stdout, "3 runs ran")
+    table_rows = rows(out)
+    check(len(table_rows) == 3 and all(r["status"] == "ok" for r in table_rows), "3 rows, ok")
+    drawn = [[float(r[k]) for k in ranges] for r in table_rows]
+    check(all(lo <= v <= hi for point in drawn for v, (lo, hi) in zip(point, ranges.values())), "within the ranges")
+    check(len({tuple(x) for x in drawn}) == 3, "three points apart")
+    planned = [[r["vary"][k] for k in ranges] for r in sweep.plan(sweep.load_sweep(path))]
+    check(planned == drawn, "the points the seed draws, as the runs resolved them")
+
+
 def bad_sweep_file(a):
     path = os.path.join(a.work, "bad.yaml")
     with open(path, "w") as f:
@@ -194,7 +214,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--orchestrator", required=True)
     ap.add_argument("--work", required=True)
-    ap.add_argument("case", choices=["Table", "Resume", "WorkerKilled", "FailedRun", "BadSweepFile"])
+    ap.add_argument("case", choices=["Table", "Resume", "WorkerKilled", "FailedRun", "Sample", "BadSweepFile"])
     a = ap.parse_args()
     try:
         import distributed  # noqa: F401
@@ -202,7 +222,7 @@ def main():
         print("python3-distributed is not installed (scripts/setup.sh)")
         return 77
     os.makedirs(a.work, exist_ok=True)
-    {"Table": table, "Resume": resume, "WorkerKilled": worker_killed, "FailedRun": failed_run,
+    {"Table": table, "Resume": resume, "WorkerKilled": worker_killed, "FailedRun": failed_run, "Sample": sample,
      "BadSweepFile": bad_sweep_file}[a.case](a)
     return 0
 
