@@ -82,7 +82,7 @@ class LegProcess {
         try {
           const LegConfig cfg = leg_config_from_yaml(c.scenario(), "run/control");
           circuit_ = std::make_unique<LegCircuit>(cfg.controller, cfg.leg_joint_map[static_cast<std::size_t>(leg_)],
-                                                  cfg.initial_o1[leg_], cfg.initial_o2[leg_]);
+                                                  cfg.initial_o1[leg_], cfg.initial_o2[leg_], cfg.control_period);
           lockstep_ = cfg.lockstep;
           ticks_ = cfg.ticks;
           run_ = c.run();
@@ -152,6 +152,7 @@ class LegProcess {
     LegInput in;
     for (std::size_t j = 0; j < 3; ++j) in.q[j] = p.sensor.q()[j];
     in.grf = p.sensor.grf();
+    in.force = p.sensor.force();
     in.phase = p.sensor.phase() == msg::PHASE_RUNNING ? RunPhase::kRunning : RunPhase::kHeld;
     if (reflex) {
       in.rfx_hip2 = reflex->hip2();

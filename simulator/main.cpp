@@ -223,6 +223,7 @@ class SimulatorProcess : public TickTransport {
         m.qd()[j] = s.legs[i].qd[j];
       }
       m.grf(s.legs[i].grf);
+      m.force(s.legs[i].force);
       m.contact(s.legs[i].contact);
       m.stamp_ns(stamp);
       sensor_[i]->write(&m);

@@ -18,14 +18,29 @@ Cpg::Cpg(const ControllerParams& p, double o1, double o2)
       o1_(o1),
       o2_(o2) {}
 
-void Cpg::step(double gamma1, double gamma2, double F) {
-  // Eq. 1 (the feedback terms use the activities a_i(n), as the paper writes them).
-  const double a1 = w11_ * o1_ + w12_ * o2_ + b1_ - gamma1 * F * std::cos(a1_);
-  const double a2 = w22_ * o2_ + w21_ * o1_ + b2_ - gamma2 * F * std::sin(a2_);
+void Cpg::step(double gamma1, double gamma2, double F, Terms terms, bool reset) {
+  // Eq. 1; the paper's feedback terms use the activities a_i(n).
+  const bool outputs = terms == Terms::kOutputs;
+  const double f1 = gamma1 * F * std::cos(outputs ? o1_ : a1_);
+  const double f2 = gamma2 * F * std::sin(outputs ? o2_ : a2_);
+  const double a1 = reset ? 1.0 : w11_ * o1_ + w12_ * o2_ + b1_;
+  const double a2 = reset ? 0.0 : w22_ * o2_ + w21_ * o1_ + b2_;
+  a1_ = a1 - f1;
+  a2_ = a2 - f2;
+  o1_ = std::tanh(a1_);
+  o2_ = std::tanh(a2_);
+}
+
+void Cpg::advance(double dphi) {
+  // The free oscillator turns (o1, o2) clockwise (w12 > 0 > w21): a step forward on its cycle is a rotation by -dphi.
+  const double c = std::cos(dphi), s = std::sin(dphi);
+  const double a1 = c * a1_ + s * a2_, a2 = -s * a1_ + c * a2_;
   a1_ = a1;
   a2_ = a2;
   o1_ = std::tanh(a1_);
   o2_ = std::tanh(a2_);
 }
+
+double Cpg::phase() const { return std::atan2(-o2_, o1_); }
 
 }  // namespace neuroloco

@@ -17,7 +17,16 @@ static const JointMap& checked(const JointMap& m) {
 LegCircuit::LegCircuit(const ControllerParams& p, const JointMap& map)
     : LegCircuit(p, map, p.cpg_init_o1, p.cpg_init_o2) {}
 
-LegCircuit::LegCircuit(const ControllerParams& p, const JointMap& map, double o1, double o2)
+namespace {
+LegCircuit::Feedback feedback_of(const std::string& name) {
+  if (name == "lab_code") return LegCircuit::Feedback::kLabCode;
+  if (name == "phase_reset") return LegCircuit::Feedback::kPhaseReset;
+  if (name == "tegotae") return LegCircuit::Feedback::kTegotae;
+  return LegCircuit::Feedback::kPaper;
+}
+}  // namespace
+
+LegCircuit::LegCircuit(const ControllerParams& p, const JointMap& map, double o1, double o2, double dt)
     : p_(checked(p)),
       map_(checked(map)),
       init_o1_(o1),
@@ -28,7 +37,9 @@ LegCircuit::LegCircuit(const ControllerParams& p, const JointMap& map, double o1
       psn_(p_),
       mn_(p_),
       fm_(p_),
-      learner_(p_) {}
+      learner_(p_),
+      feedback_(feedback_of(p_.feedback)),
+      dt_(dt) {}
 
 void LegCircuit::reset() {
   cpg_ = Cpg(p_, init_o1_, init_o2_);
@@ -39,18 +50,40 @@ void LegCircuit::reset() {
   mn_ = MotorNeurons(p_);
   fm_ = ForwardModel(p_);
   learner_ = DualRateLearner(p_);
-  F_ = 0;
+  F_ = lab_lp_ = lab_np_ = 0;
   rejected_ = 0;
   running_steps_ = 0;
   ramp_steps_ = 0;
 }
 
-LegOutput LegCircuit::step(const LegInput& in) {
-  // Sensory input: F(n) = low-pass of max(0, GRF) / grf_norm. A non-finite force keeps the previous F.
+// The lab's pre-processing neuron (sunzhon/dfrl, neuralpreprocessing.cpp: NP, setUp(20.0, 7.2, -6.0)): a logistic
+// neuron with a self-connection, o(n+1) = 1 / (1 + exp(-(20 x(n) + 7.2 o(n) - 6))). Its hysteresis makes it close
+// to a contact switch: it turns on above x of about 0.16 and off below about 0.08.
+static double preprocessing_neuron(double x, double o) { return 1.0 / (1.0 + std::exp(-(20.0 * x + 7.2 * o - 6.0))); }
+
+double LegCircuit::sense(const LegInput& in) {
+  if (feedback_ == Feedback::kLabCode) {
+    // The lab's: the 3-D foot force over lab_force_norm, low-passed with the weight on the new sample, then its
+    // pre-processing neuron. A non-finite force keeps the previous values.
+    if (std::isfinite(in.force)) {
+      lab_lp_ = p_.lab_force_lowpass * std::max(0.0, in.force) / p_.lab_force_norm + (1.0 - p_.lab_force_lowpass) * lab_lp_;
+      lab_np_ = preprocessing_neuron(lab_lp_, lab_np_);
+    } else {
+      ++rejected_;
+    }
+    return lab_np_;
+  }
+  // The paper's: F(n) = low-pass of max(0, GRF) / grf_norm. A non-finite force keeps the previous F.
   if (std::isfinite(in.grf))
     F_ = (1.0 - p_.grf_lowpass) * std::max(0.0, in.grf) / p_.grf_norm + p_.grf_lowpass * F_;
   else
     ++rejected_;
+  return F_;
+}
+
+LegOutput LegCircuit::step(const LegInput& in) {
+  const double F_before = F_;
+  const double F = sense(in);
   double rfx_hip2 = in.rfx_hip2, rfx_knee = in.rfx_knee;
   if (!std::isfinite(rfx_hip2) || !std::isfinite(rfx_knee)) {
     rfx_hip2 = rfx_knee = 0;
@@ -81,11 +114,33 @@ LegOutput LegCircuit::step(const LegInput& in) {
   vrn_knee_.step(psn_.knee_signal(), v);
   psn_.step(pcpg_.out1(), pcpg_.out2(), p_.d);
   pcpg_.step(cpg_.o1(), cpg_.o2());  // Eq. 2
-  cpg_.step(g1, g2, F_);             // Eq. 1
+  switch (feedback_) {  // Eq. 1, or the variant's form of it
+    case Feedback::kPaper:
+      cpg_.step(g1, g2, F);
+      break;
+    case Feedback::kLabCode:
+      cpg_.step(g1, g2, F, Cpg::Terms::kOutputs);
+      break;
+    case Feedback::kPhaseReset: {
+      // A touchdown: the low-passed vertical force rises through reset_force (no reset while held).
+      const double threshold = p_.reset_force / p_.grf_norm;
+      cpg_.step(g1, g2, F, Cpg::Terms::kActivities, running && F_before <= threshold && F > threshold);
+      break;
+    }
+    case Feedback::kTegotae: {
+      // Owaki's rule, dphi/dt = omega - sigma F cos(phi): the free oscillator gives omega, and the load turns
+      // it back by sigma F cos(phi) dt, phi measured from tegotae_offset (the lift-off), sigma scaled by gamma1.
+      cpg_.step(0, 0, 0);
+      const double sigma = p_.tegotae_sigma * g1 / p_.fixed_gamma;
+      if (running) cpg_.advance(-sigma * F * std::cos(cpg_.phase() - p_.tegotae_offset) * dt_);
+      break;
+    }
+  }
 
-  // Learning (Eq. 4 and 5): e(n) = F_r(n) - F_e(n), then the forward model predicts F_e(n+1) from the knee.
+  // Learning (Eq. 4 and 5): e(n) = F_r(n) - F_e(n), then the forward model predicts F_e(n+1) from the knee. The
+  // lab's code learns from the excess of the force only: e(n) = max(F_r(n) - F_e(n), 0).
   const double fe = fm_.expected();
-  if (running && p_.learning) learner_.step(F_ - fe);
+  if (running && p_.learning) learner_.step(feedback_ == Feedback::kLabCode ? std::max(F - fe, 0.0) : F - fe);
   fm_.step(mn_.knee());
 
   LegOutput out;
@@ -95,7 +150,7 @@ LegOutput LegCircuit::step(const LegInput& in) {
   out.o2 = cpg_.o2();
   out.pcpg1 = pcpg_.out1();
   out.pcpg2 = pcpg_.out2();
-  out.F = F_;
+  out.F = F;
   out.fe = fe;
   out.gamma1 = g1;
   out.gamma2 = g2;

@@ -86,6 +86,7 @@ LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::stri
   const RunParams run = load_run_params(root, source);
   c.lockstep = run.timing == "lockstep";
   c.ticks = run.ticks();
+  c.control_period = 1.0 / run.control_rate;
   check_cpg_start(c.controller, run.cpg_start);
   const auto seed = static_cast<std::uint64_t>(run.seed);
   const double shift = c.controller.mode == "imposed" ? imposed_start_phase(seed) : 0.0;

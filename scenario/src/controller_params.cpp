@@ -40,6 +40,20 @@ const ParamTable<ControllerParams>& controller_param_table() {
           {"grf_norm", &P::grf_norm, 138.3, 1.0, 2000.0, "N",
            "GRF that counts as F = 1 (default: half the weight of the 28.2 kg robot)"},
           {"grf_lowpass", &P::grf_lowpass, 0.4, 0.0, 0.99, "1", "low-pass retention of F: y = (1-r) x + r y_prev"},
+          Param<P>::choice("feedback", &P::feedback, {"paper", "lab_code", "phase_reset", "tegotae"},
+                           "the form of the ground-force feedback, each within one leg: paper (Eq. 1 as written), "
+                           "lab_code (the lab's public code), phase_reset (paper + touchdown reset), tegotae "
+                           "(Owaki's rule); docs/neural-control.md, Feedback variants"),
+          {"lab_force_norm", &P::lab_force_norm, 130.0, 1.0, 2000.0, "N",
+           "lab_code: the 3-D foot force that counts as 1 (sunzhon/dfrl laikago-V2.lua: 130)"},
+          {"lab_force_lowpass", &P::lab_force_lowpass, 0.6, 0.01, 1.0, "1",
+           "lab_code: low-pass weight on the new sample, y = w x + (1-w) y_prev (the lab's lowPass_filter(0.6))"},
+          {"reset_force", &P::reset_force, 13.83, 0.0, 1000.0, "N",
+           "phase_reset: touchdown when the low-passed vertical force rises through this (0.2 mg/4 of 28.2 kg)"},
+          {"tegotae_sigma", &P::tegotae_sigma, 30.0, 0.0, 1000.0, "rad/s",
+           "tegotae: Owaki's sigma per unit of F, at gamma1 = fixed_gamma (the learner scales it with gamma1)"},
+          {"tegotae_offset", &P::tegotae_offset, 0.0, -3.1416, 3.1416, "rad",
+           "tegotae: the CPG phase atan2(-o2, o1) taken as phi = 0, the lift-off"},
           // Forward model, Eq. 4
           {"alpha", &P::alpha, 0.55, 0.0, 2.0, "1", "forward model amplitude of the expected GRF"},
           {"rho", &P::rho, 0.99, 0.0, 1.0, "1", "forward model shaping factor"},

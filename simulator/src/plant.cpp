@@ -88,9 +88,11 @@ class PlantForce : public Force::Custom::Implementation {
   Real calcPotentialEnergy(const State&) const override { return 0; }
 
   // Contact forces at `state` from the current tangent states; applies them if bodyForces is given, writes the
-  // proposed tangent states into `nxt`, and the per-foot vertical GRF and the trunk flag into grf / trunk_hit.
+  // proposed tangent states into `nxt`, and the per-foot vertical GRF, the per-foot force vector and the trunk flag
+  // into grf / foot_force / trunk_hit.
   void contacts(const State& state, Vector_<SpatialVec>* bodyForces, std::vector<TangentState>& nxt) const {
     for (double& g : grf) g = 0;
+    for (Vec3& g : foot_force) g = Vec3(0);
     trunk_hit = false;
     for (std::size_t i = 0; i < spheres.size(); ++i) {
       const Sphere& sp = spheres[i];
@@ -113,7 +115,10 @@ class PlantForce : public Force::Custom::Implementation {
           (*bodyForces)[sp.body][0] += r % f;
           (*bodyForces)[sp.body][1] += f;
         }
-        if (sp.leg >= 0) grf[static_cast<std::size_t>(sp.leg)] += f[2];
+        if (sp.leg >= 0) {
+          grf[static_cast<std::size_t>(sp.leg)] += f[2];
+          foot_force[static_cast<std::size_t>(sp.leg)] += f;
+        }
         if (sp.trunk) trunk_hit = true;
       }
     }
@@ -132,6 +137,7 @@ class PlantForce : public Force::Custom::Implementation {
   std::vector<TangentState> cur;           // per sphere x surface, at the start of the step
   mutable std::vector<TangentState> next;  // proposed by the last evaluation
   mutable std::array<double, kLegs> grf{};
+  mutable std::array<Vec3, kLegs> foot_force{Vec3(0), Vec3(0), Vec3(0), Vec3(0)};
   mutable bool trunk_hit = false;
 
  private:
@@ -399,6 +405,7 @@ PlantSensors Plant::sensors() const {
     s.enabled = f.servos[l * 3].enabled;
     s.energy = m.servo_energy[l];
     s.grf = f.grf[l] + m.grf_noise[l];
+    s.force = f.foot_force[l].norm() + m.grf_noise[l];  // the same sensor noise as the vertical force's
     s.contact = f.grf[l] > m.p.contact_threshold;
     s.spring = m.has_spring[l] ? q[m.spring_q[l]] : 0;
     s.foot_height = 1e9;

@@ -314,3 +314,128 @@ TEST(JointMap, HindLegsTakeTheirOwnShiftsAndForeLegsTheSharedMap) {
 
 }  // namespace
 }  // namespace neuroloco
+
+namespace neuroloco {
+namespace {
+
+ControllerParams with_feedback(const std::string& name) {
+  ControllerParams p = kP;
+  p.feedback = name;
+  return p;
+}
+
+LegInput loaded(double grf, double force) {
+  LegInput in;
+  in.grf = grf;
+  in.force = force;
+  in.phase = RunPhase::kRunning;
+  return in;
+}
+
+// lab_code's Eq. 1 takes cos and sin of the outputs: one step from a known state, computed by hand.
+TEST(FeedbackVariants, LabCodeTakesTheCosineAndSineOfTheOutputs) {
+  Cpg a(kP, 0.3, -0.6), b(kP, 0.3, -0.6);
+  a.step(0.2, 0.25, 0.8, Cpg::Terms::kOutputs);
+  b.step(0.2, 0.25, 0.8);
+  const double w12 = kP.MI + kP.w_cross;
+  EXPECT_DOUBLE_EQ(a.a1(), kP.w_self * 0.3 + w12 * -0.6 + kP.cpg_bias - 0.2 * 0.8 * std::cos(0.3));
+  EXPECT_DOUBLE_EQ(a.a2(), kP.w_self * -0.6 - w12 * 0.3 + kP.cpg_bias - 0.25 * 0.8 * std::sin(-0.6));
+  EXPECT_DOUBLE_EQ(b.a1(), kP.w_self * 0.3 + w12 * -0.6 + kP.cpg_bias - 0.2 * 0.8 * std::cos(std::atanh(0.3)));
+}
+
+// lab_code's F is the pre-processing neuron of the low-passed 3-D force: near 0 or near 1, with hysteresis (on
+// above about 0.16 of lab_force_norm, off below about 0.08), and blind to the vertical force it is not given.
+TEST(FeedbackVariants, LabCodeForceIsAContactSwitchWithHysteresis) {
+  const ControllerParams p = with_feedback("lab_code");
+  auto settle = [&](LegCircuit& leg, double force) {
+    LegOutput out;
+    for (int n = 0; n < 60; ++n) out = leg.step(loaded(500, force));  // the vertical force is not used
+    return out.F;
+  };
+  LegCircuit leg(p, kMap);
+  EXPECT_LT(settle(leg, 0.0), 0.01);
+  EXPECT_LT(settle(leg, 0.12 * p.lab_force_norm), 0.05) << "off stays off between the thresholds";
+  EXPECT_GT(settle(leg, 0.5 * p.lab_force_norm), 0.99);
+  EXPECT_GT(settle(leg, 0.12 * p.lab_force_norm), 0.95) << "on stays on between the thresholds";
+  EXPECT_LT(settle(leg, 0.05 * p.lab_force_norm), 0.01);
+}
+
+// lab_code learns from the excess of the force only, e = max(F - F_e, 0) >= 0: its gain never falls below the
+// learner's baseline M, where the paper's learner, with the force below the expected one in the air, lowers it.
+TEST(FeedbackVariants, LabCodeLearnsOnlyFromTheExcessOfTheForce) {
+  LegCircuit lab(with_feedback("lab_code"), kMap), paper(kP, kMap);
+  double lab_min = 1e9, paper_min = 1e9;
+  for (int n = 0; n < 300; ++n) {
+    const double force = n % 40 < 20 ? 0.0 : 150.0;  // in the air half of the time
+    lab_min = std::min(lab_min, lab.step(loaded(force, force)).gamma1);
+    paper_min = std::min(paper_min, paper.step(loaded(force, force)).gamma1);
+  }
+  EXPECT_GE(lab_min, kP.M);
+  EXPECT_LT(paper_min, kP.M);
+}
+
+// The reset of phase_reset: the activities set to (1, 0), under the feedback terms.
+TEST(FeedbackVariants, PhaseResetSetsTheActivitiesUnderTheFeedbackTerms) {
+  Cpg c(kP, 0.3, -0.6);
+  c.step(0.2, 0.25, 0.8, Cpg::Terms::kActivities, true);
+  EXPECT_DOUBLE_EQ(c.a1(), 1.0 - 0.2 * 0.8 * std::cos(std::atanh(0.3)));
+  EXPECT_DOUBLE_EQ(c.a2(), 0.0 - 0.25 * 0.8 * std::sin(std::atanh(-0.6)));
+}
+
+// phase_reset resets the CPG at the tick the low-passed vertical force rises through reset_force, and only then:
+// before it the leg is the paper's, and while the force stays up the CPG cycles on; a held leg is never reset.
+TEST(FeedbackVariants, PhaseResetActsAtTheTouchdownOnly) {
+  const ControllerParams p = with_feedback("phase_reset");
+  LegCircuit held_leg(p, kMap), held_paper(kP, kMap);
+  LegInput held = loaded(400, 400);
+  held.phase = RunPhase::kHeld;
+  for (int n = 0; n < 40; ++n) ASSERT_DOUBLE_EQ(held_leg.step(held).o1, held_paper.step(held).o1) << n;
+
+  LegCircuit leg(p, kMap), paper(kP, kMap);
+  LegOutput before;
+  for (int n = 0; n < 37; ++n) {
+    const LegOutput a = leg.step(loaded(0, 0));
+    before = paper.step(loaded(0, 0));
+    ASSERT_DOUBLE_EQ(a.o1, before.o1) << n;
+  }
+  // The touchdown: (1 - grf_lowpass) 50 N / grf_norm = 0.22 is above reset_force / grf_norm = 0.10.
+  const LegOutput touch = leg.step(loaded(50, 50));
+  ASSERT_GT(touch.F * p.grf_norm, p.reset_force);
+  EXPECT_NEAR(touch.o1, std::tanh(1.0 - touch.gamma1 * touch.F * std::cos(std::atanh(before.o1))), 1e-9);
+  EXPECT_NEAR(touch.o2, std::tanh(-touch.gamma2 * touch.F * std::sin(std::atanh(before.o2))), 1e-9);
+  double lo = 1, hi = -1;
+  for (int n = 0; n < 120; ++n) {
+    const double o1 = leg.step(loaded(50, 50)).o1;
+    lo = std::min(lo, o1), hi = std::max(hi, o1);
+  }
+  EXPECT_GT(hi - lo, 1.0) << "the CPG cycles on under a steady load: it is not reset again";
+}
+
+// tegotae: unloaded, the CPG runs as the free oscillator; under a strong steady load Owaki's rule stops it where
+// the load's slowing balances its own rotation, on the side of the lift-off where cos(phi) > 0; and the rule
+// does not act while held.
+TEST(FeedbackVariants, TegotaeHoldsALoadedLegBeforeItsLiftOff) {
+  ControllerParams p = with_feedback("tegotae");
+  p.learning = false;  // sigma = tegotae_sigma
+  LegCircuit teg(p, kMap), free(kP, kMap);
+  for (int n = 0; n < 200; ++n) EXPECT_DOUBLE_EQ(teg.step(loaded(0, 0)).o1, free.step({}).o1) << n;
+  LegCircuit held_leg(p, kMap), held_free(kP, kMap);
+  LegInput held = loaded(1000, 1000);
+  held.phase = RunPhase::kHeld;
+  for (int n = 0; n < 50; ++n) EXPECT_DOUBLE_EQ(held_leg.step(held).o1, held_free.step({}).o1) << n;
+  LegCircuit leg(p, kMap);
+  LegOutput out;
+  for (int n = 0; n < 600; ++n) out = leg.step(loaded(p.grf_norm, 0));
+  std::vector<double> phase;
+  for (int n = 0; n < 60; ++n) {
+    out = leg.step(loaded(p.grf_norm, 0));
+    phase.push_back(std::atan2(-out.o2, out.o1));
+  }
+  for (double ph : phase) {
+    EXPECT_NEAR(ph, phase.front(), 1e-3) << "stopped on its cycle";
+    EXPECT_GT(std::cos(ph - p.tegotae_offset), 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace neuroloco

@@ -26,6 +26,7 @@ struct LegInput {
   std::array<double, 3> q{};  // measured hip1, hip2, knee (rad). The paper's circuit is open-loop in the
                               // joints; the angles are carried for telemetry and for extensions.
   double grf = 0;             // vertical ground reaction force on this leg's foot (N)
+  double force = 0;           // magnitude of the foot's whole contact force (N): controller.feedback lab_code
   RunPhase phase = RunPhase::kHeld;
   double rfx_hip2 = 0;     // reflex commands into the hip2 and knee motor neurons (from body_reflex)
   double rfx_knee = 0;
@@ -47,7 +48,8 @@ class LegCircuit {
  public:
   // Validates both parameter sets (throws ParamError). The CPG starts from the parameters' initial outputs.
   LegCircuit(const ControllerParams& p, const JointMap& map);
-  LegCircuit(const ControllerParams& p, const JointMap& map, double o1, double o2);  // a chosen CPG start
+  // A chosen CPG start; dt is the control period (s), which Owaki's rule (controller.feedback tegotae) integrates over.
+  LegCircuit(const ControllerParams& p, const JointMap& map, double o1, double o2, double dt = 1.0 / 60);
 
   // One control tick. Never throws: a non-finite GRF holds the previous F, a non-finite reflex command is
   // taken as 0, and both are counted in LegOutput::rejected.
@@ -57,6 +59,8 @@ class LegCircuit {
   void reset();
 
   const ControllerParams& params() const { return p_; }
+
+  enum class Feedback { kPaper, kLabCode, kPhaseReset, kTegotae };  // controller.feedback
 
  private:
   ControllerParams p_;
@@ -70,7 +74,12 @@ class LegCircuit {
   MotorNeurons mn_;
   ForwardModel fm_;
   DualRateLearner learner_;
-  double F_ = 0;
+  // The force fed back, per the feedback variant: F_ the paper's (low-passed vertical force / grf_norm), which
+  // phase_reset also thresholds; lab_lp_ the lab's low-passed 3-D force and lab_np_ its pre-processing neuron.
+  double sense(const LegInput& in);
+  Feedback feedback_;
+  double dt_;
+  double F_ = 0, lab_lp_ = 0, lab_np_ = 0;
   std::uint32_t rejected_ = 0;
   double running_steps_ = 0;  // ticks since the drop, counted up to walk_in_steps
   double ramp_steps_ = 0;     // ticks since the drop, counted up to start_ramp_steps (imposed mode)

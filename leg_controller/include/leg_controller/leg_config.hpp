@@ -19,6 +19,7 @@ struct LegConfig {
   std::array<JointMap, kLegCount> leg_joint_map{};  // each leg's own map: joint_map_for_leg(joint_map, leg)
   bool lockstep = true;
   long ticks = 0;  // the run's control ticks: sensors and reflexes of a later tick are not of this run
+  double control_period = 1.0 / 60;  // s, one tick
   std::array<double, kLegCount> initial_o1{}, initial_o2{};  // each leg's CPG start
 };
 

@@ -34,6 +34,7 @@ class DirectTransport : public TickTransport {
       LegInput in;
       for (std::size_t j = 0; j < 3; ++j) in.q[j] = sensors.legs[i].q[j];
       in.grf = sensors.legs[i].grf;
+      in.force = sensors.legs[i].force;
       in.phase = sensors.held ? RunPhase::kHeld : RunPhase::kRunning;
       in.rfx_hip2 = reflex_prev_[i].hip2;
       in.rfx_knee = reflex_prev_[i].knee;
@@ -84,7 +85,8 @@ class DirectTransport : public TickTransport {
   static std::size_t index(const Fault& f) { return static_cast<std::size_t>(*leg_index(f.kill)); }
   // A leg's circuit in its initial state (at the start, and when a killed leg is restarted).
   std::unique_ptr<LegCircuit> new_leg(std::size_t i) const {
-    return std::make_unique<LegCircuit>(cfg_.controller, cfg_.leg_joint_map[i], cfg_.initial_o1[i], cfg_.initial_o2[i]);
+    return std::make_unique<LegCircuit>(cfg_.controller, cfg_.leg_joint_map[i], cfg_.initial_o1[i], cfg_.initial_o2[i],
+                                        cfg_.control_period);
   }
 
   const Scenario& s_;

@@ -37,6 +37,19 @@ struct ControllerParams {
   // Sensory feedback: F(n) = normalised, low-passed GRF
   double grf_norm;     // force that counts as F = 1
   double grf_lowpass;  // y(n) = (1 - grf_lowpass) x(n) + grf_lowpass y(n-1)
+  // The form of the feedback, each within one leg (docs/neural-control.md, "Feedback variants"):
+  //  paper:       Eq. 1 as written: cos(a1), sin(a2) of the activities; F the low-passed vertical force / grf_norm.
+  //  lab_code:    as the lab's public code: cos(o1), sin(o2) of the outputs; F the lab's pre-processing neuron of
+  //               the low-passed 3-D foot force / lab_force_norm; the learner's error max(F - F_e, 0).
+  //  phase_reset: paper, plus the touchdown reset of the lab's 2023 follow-up: when the low-passed vertical force
+  //               rises through reset_force, a1 = 1 and a2 = 0.
+  //  tegotae:     no Eq. 1 term; Owaki's rule dphi/dt = omega - sigma F cos(phi) turns the CPG on its cycle.
+  std::string feedback;
+  double lab_force_norm;     // lab_code: foot force that counts as 1 before the neuron (N)
+  double lab_force_lowpass;  // lab_code: y(n) = w x(n) + (1 - w) y(n-1), the weight on the new sample
+  double reset_force;        // phase_reset: the touchdown threshold on the low-passed vertical force (N)
+  double tegotae_sigma;      // tegotae: sigma (rad/s per unit of F) at gamma1 = fixed_gamma; it scales with gamma1
+  double tegotae_offset;     // tegotae: the CPG phase atan2(-o2, o1) taken as Owaki's phi = 0 (the lift-off)
   // Forward model (Eq. 4)
   double alpha, rho;
   // Dual-rate learner (Eq. 5)

@@ -32,6 +32,7 @@ struct LegSensors {
   double tau[3];          // servo torques applied (N m)
   double energy;          // J since t = 0: the sum over the physics steps of |tau omega| h of the leg's three servos
   double grf;             // vertical ground reaction force on the foot (N, continuous, >= 0 without noise)
+  double force;           // magnitude of the foot's whole contact force, normal and tangential (N)
   bool contact;           // grf above plant.contact_threshold
   double foot_height;  // the foot's lowest point above the surface under it (m; negative while penetrating)
   double foot[3];      // the centre of the foot's contact sphere in the world (m; the first sphere of <leg>_foot)
