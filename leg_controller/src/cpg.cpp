@@ -18,13 +18,13 @@ Cpg::Cpg(const ControllerParams& p, double o1, double o2)
       o1_(o1),
       o2_(o2) {}
 
-void Cpg::step(double gamma1, double gamma2, double F, Terms terms, bool reset) {
+void Cpg::step(double gamma1, double gamma2, double F, Terms terms, bool reset, double reset_phase) {
   // Eq. 1; the paper's feedback terms use the activities a_i(n).
   const bool outputs = terms == Terms::kOutputs;
   const double f1 = gamma1 * F * std::cos(outputs ? o1_ : a1_);
   const double f2 = gamma2 * F * std::sin(outputs ? o2_ : a2_);
-  const double a1 = reset ? 1.0 : w11_ * o1_ + w12_ * o2_ + b1_;
-  const double a2 = reset ? 0.0 : w22_ * o2_ + w21_ * o1_ + b2_;
+  const double a1 = reset ? std::cos(reset_phase) : w11_ * o1_ + w12_ * o2_ + b1_;
+  const double a2 = reset ? -std::sin(reset_phase) : w22_ * o2_ + w21_ * o1_ + b2_;
   a1_ = a1 - f1;
   a2_ = a2 - f2;
   o1_ = std::tanh(a1_);

@@ -124,7 +124,7 @@ LegOutput LegCircuit::step(const LegInput& in) {
     case Feedback::kPhaseReset: {
       // A touchdown: the low-passed vertical force rises through reset_force (no reset while held).
       const double threshold = p_.reset_force / p_.grf_norm;
-      cpg_.step(g1, g2, F, Cpg::Terms::kActivities, running && F_before <= threshold && F > threshold);
+      cpg_.step(g1, g2, F, Cpg::Terms::kActivities, running && F_before <= threshold && F > threshold, p_.reset_phase);
       break;
     }
     case Feedback::kTegotae: {

@@ -50,6 +50,9 @@ const ParamTable<ControllerParams>& controller_param_table() {
            "lab_code: low-pass weight on the new sample, y = w x + (1-w) y_prev (the lab's lowPass_filter(0.6))"},
           {"reset_force", &P::reset_force, 13.83, 0.0, 1000.0, "N",
            "phase_reset: touchdown when the low-passed vertical force rises through this (0.2 mg/4 of 28.2 kg)"},
+          {"reset_phase", &P::reset_phase, 1.5708, -3.1416, 3.1416, "rad",
+           "phase_reset: the CPG phase atan2(-o2, o1) the touchdown sets, the activities (cos, -sin) of it: the "
+           "lab's a1 = 1, a2 = 0 is 0, which in this robot's map is the lift-off; its touchdown is at about pi/2"},
           {"tegotae_sigma", &P::tegotae_sigma, 30.0, 0.0, 1000.0, "rad/s",
            "tegotae: Owaki's sigma per unit of F, at gamma1 = fixed_gamma (the learner scales it with gamma1)"},
           {"tegotae_offset", &P::tegotae_offset, 0.0, -3.1416, 3.1416, "rad",

@@ -374,12 +374,16 @@ TEST(FeedbackVariants, LabCodeLearnsOnlyFromTheExcessOfTheForce) {
   EXPECT_LT(paper_min, kP.M);
 }
 
-// The reset of phase_reset: the activities set to (1, 0), under the feedback terms.
+// The reset of phase_reset: the activities set to the point of the reset phase, (1, 0) at phase 0 as in the lab's
+// code, under the feedback terms.
 TEST(FeedbackVariants, PhaseResetSetsTheActivitiesUnderTheFeedbackTerms) {
-  Cpg c(kP, 0.3, -0.6);
+  Cpg c(kP, 0.3, -0.6), d(kP, 0.3, -0.6);
   c.step(0.2, 0.25, 0.8, Cpg::Terms::kActivities, true);
   EXPECT_DOUBLE_EQ(c.a1(), 1.0 - 0.2 * 0.8 * std::cos(std::atanh(0.3)));
   EXPECT_DOUBLE_EQ(c.a2(), 0.0 - 0.25 * 0.8 * std::sin(std::atanh(-0.6)));
+  d.step(0, 0, 0, Cpg::Terms::kActivities, true, 1.2);
+  EXPECT_NEAR(std::atan2(-d.a2(), d.a1()), 1.2, 1e-12);
+  EXPECT_NEAR(std::hypot(d.a1(), d.a2()), 1.0, 1e-12);
 }
 
 // phase_reset resets the CPG at the tick the low-passed vertical force rises through reset_force, and only then:
@@ -401,8 +405,9 @@ TEST(FeedbackVariants, PhaseResetActsAtTheTouchdownOnly) {
   // The touchdown: (1 - grf_lowpass) 50 N / grf_norm = 0.22 is above reset_force / grf_norm = 0.10.
   const LegOutput touch = leg.step(loaded(50, 50));
   ASSERT_GT(touch.F * p.grf_norm, p.reset_force);
-  EXPECT_NEAR(touch.o1, std::tanh(1.0 - touch.gamma1 * touch.F * std::cos(std::atanh(before.o1))), 1e-9);
-  EXPECT_NEAR(touch.o2, std::tanh(-touch.gamma2 * touch.F * std::sin(std::atanh(before.o2))), 1e-9);
+  const double r = p.reset_phase;
+  EXPECT_NEAR(touch.o1, std::tanh(std::cos(r) - touch.gamma1 * touch.F * std::cos(std::atanh(before.o1))), 1e-9);
+  EXPECT_NEAR(touch.o2, std::tanh(-std::sin(r) - touch.gamma2 * touch.F * std::sin(std::atanh(before.o2))), 1e-9);
   double lo = 1, hi = -1;
   for (int n = 0; n < 120; ++n) {
     const double o1 = leg.step(loaded(50, 50)).o1;

@@ -60,6 +60,23 @@ TEST(Distributed, LockstepDdsRunEqualsInProcessRun) {
     EXPECT_NE(summary.find(k), std::string::npos) << k;
 }
 
+// Every feedback variant but the paper's default over DDS equals its in-process run: the foot's 3-D force that
+// lab_code feeds back reaches its leg on leg/<L>/sensor, and the variants' state stays within each leg.
+TEST(Distributed, FeedbackVariantsOverDdsEqualTheirInProcessRuns) {
+  for (const char* variant : {"lab_code", "phase_reset", "tegotae"}) {
+    const std::vector<std::string> sets{"duration=4", "hold_until=1", std::string("controller.feedback=") + variant};
+    const std::string dds_dir = fresh_dir(std::string("dds_") + variant), inp_dir = fresh_dir(std::string("inp_") + variant);
+    std::string log;
+    ASSERT_EQ(run(orchestrator_run("dds", dds_dir, test_domain(10), sets), &log), 0) << variant << ": " << log;
+    ASSERT_EQ(run(orchestrator_run("inprocess", inp_dir, test_domain(10), sets), &log), 0) << variant << ": " << log;
+    const auto a = rows_without_loop_us(dds_dir + "/telemetry.csv");
+    const auto b = rows_without_loop_us(inp_dir + "/telemetry.csv");
+    ASSERT_EQ(a.size(), 4u * 60u + 1u) << variant;
+    ASSERT_EQ(a.size(), b.size()) << variant;
+    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << variant << ": first difference at line " << i + 1;
+  }
+}
+
 // The latency instrumentation of a DDS run is sane: every tick has one sample per leg, no time is negative, and
 // a leg's three parts (to the leg, its computation, back) fit in the tick's round trip.
 TEST(Distributed, LatencyOfEveryTickIsRecordedAndAddsUp) {

@@ -19,10 +19,12 @@ class Cpg {
   //   a1(n+1) = w11 o1(n) + w12 o2(n) + B1 - gamma1 F(n) cos(a1(n))
   //   a2(n+1) = w22 o2(n) + w21 o1(n) + B2 - gamma2 F(n) sin(a2(n))
   //   o_i(n+1) = tanh(a_i(n+1))
-  // With `reset` (a touchdown, controller.feedback phase_reset) the activities are set to a1 = 1, a2 = 0 before
-  // the feedback terms are added, as in the lab's PhaseReset (sunzhon/apnc): a1(n+1) = 1 - gamma1 F(n) cos(.),
-  // a2(n+1) = -gamma2 F(n) sin(.).
-  void step(double gamma1, double gamma2, double F, Terms terms = Terms::kActivities, bool reset = false);
+  // With `reset` (a touchdown, controller.feedback phase_reset) the activities are set to the point of phase
+  // `reset_phase` on the unit circle, (cos, -sin) of it, before the feedback terms are added, as in the lab's
+  // PhaseReset (sunzhon/apnc), whose a1 = 1, a2 = 0 is phase 0: a1(n+1) = cos(p) - gamma1 F(n) cos(.),
+  // a2(n+1) = -sin(p) - gamma2 F(n) sin(.).
+  void step(double gamma1, double gamma2, double F, Terms terms = Terms::kActivities, bool reset = false,
+            double reset_phase = 0);
   // Turns the state on the cycle by `dphi` (rad) in the direction of its own rotation (negative: back), the
   // activities rotated about the origin and the outputs taken again (controller.feedback tegotae).
   void advance(double dphi);

@@ -48,6 +48,7 @@ struct ControllerParams {
   double lab_force_norm;     // lab_code: foot force that counts as 1 before the neuron (N)
   double lab_force_lowpass;  // lab_code: y(n) = w x(n) + (1 - w) y(n-1), the weight on the new sample
   double reset_force;        // phase_reset: the touchdown threshold on the low-passed vertical force (N)
+  double reset_phase;        // phase_reset: the phase atan2(-o2, o1) the CPG is set to (0: the lab's a1 = 1, a2 = 0)
   double tegotae_sigma;      // tegotae: sigma (rad/s per unit of F) at gamma1 = fixed_gamma; it scales with gamma1
   double tegotae_offset;     // tegotae: the CPG phase atan2(-o2, o1) taken as Owaki's phi = 0 (the lift-off)
   // Forward model (Eq. 4)
