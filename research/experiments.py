@@ -19,6 +19,9 @@ DDS lockstep run: tested in tests/system):
     drop, 26 s runs) before a fixed gain from 0 to 0.2, or the learner, comes on.
 Experiment 2 (sweeps/experiments_obstacle.yaml, scenarios/obstacle.yaml): each seed with and without the reflexes
 (reflex.enabled=false), and the figures of seed 1 side by side (tools/report.py).
+The feedback variants (--only variants; sweeps/experiments_variants.yaml and experiments_variants_obstacle.yaml):
+controller.feedback paper, lab_code, phase_reset and tegotae, each from the in-phase start and from random CPG
+phases, and over the 92 mm box with the reflexes.
 Writes OUT_DIR/experiments.md (the tables) and the sweeps' folders (a second call reuses their completed runs, so it
 only redraws). Takes a few minutes (a 20 s run takes about 1 s).
 """
@@ -164,13 +167,36 @@ def obstacle(out, seeds, orch, workers):
     return sorted(rows, key=lambda x: (x[0], x[1] != "true"))
 
 
+VARIANTS = ("paper", "lab_code", "phase_reset", "tegotae")
+
+
+def variants(out, seeds, orch, workers):
+    """The feedback variants' table: per variant and start, the arm's figures and the box crossed."""
+    flat = sweep(out, "variants", seeds, orch, workers)
+    box = {}
+    for r in sweep(out, "variants_obstacle", seeds, orch, workers):
+        box.setdefault(r["label"], []).append(yes(r.get("obstacle.crossed")))
+    md = ["## Feedback variants", "",
+          "| variant, start | converged | within 10 s (in phase) / 20 s (random) | fell | median t_conv (s) | "
+          "gait of the converged | RH / LF / LH (mean of the converged) | RF stride s (not fallen) | "
+          "speed m/s (mean, not fallen) | 92 mm box crossed (in phase, reflexes on) |",
+          "|---|---|---|---|---|---|---|---|---|---|"]
+    for v in VARIANTS:
+        for start, within in (("in_phase", 10), ("random", 20)):
+            rows = [r for r in flat if r["label"] == f"{v}/{start}"]
+            crossed = box.get(v, [])
+            cell = f"{sum(crossed)}/{len(crossed)}" if start == "in_phase" and crossed else ""
+            md.append(group_row(f"{v}, {start.replace('_', ' ')}", rows, within) + f" {cell} |")
+    return md + [""]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("out")
     ap.add_argument("--seeds", default="1-10")
     ap.add_argument("--orchestrator", default=os.path.join(REPO, "build", "bin", "orchestrator"))
     ap.add_argument("--workers", type=int, help="local workers of each sweep (default: one per core)")
-    ap.add_argument("--only", default="flat,attractor,obstacle")
+    ap.add_argument("--only", default="flat,attractor,obstacle,variants")
     a = ap.parse_args()
     if not os.access(a.orchestrator, os.X_OK):
         sys.exit(f"experiments: no orchestrator at {a.orchestrator} (build first: bash scripts/build.sh)")
@@ -237,6 +263,8 @@ def main():
         subprocess.run([PY, os.path.join(REPO, "tools", "report.py"), *pair, "--out", os.path.join(a.out, "obstacle")],
                        check=True, stdout=subprocess.DEVNULL)
         md += ["", f"Seed {seeds[0]} side by side: `{os.path.join(a.out, 'obstacle', 'compare.md')}`.", ""]
+    if "variants" in only:
+        md += variants(a.out, seeds, a.orchestrator, a.workers)
     path = os.path.join(a.out, "experiments.md")
     with open(path, "w") as fh:
         fh.write("\n".join(md) + "\n")

@@ -1,6 +1,6 @@
-# The feedback variants side by side (controller.feedback; docs/experiments.md, "Feedback variants"): each from the
-# paper's in-phase start and from random CPG phases, 20 s after the drop, in-process lockstep (value for value the
-# DDS lockstep run). The learner stays on in every variant.
+# The feedback variants side by side (controller.feedback; docs/experiments.md, "Feedback variants";
+# research/experiments.py --only variants): each from the paper's in-phase start and from random CPG phases, 20 s
+# after the drop, in-process lockstep (value for value the DDS lockstep run). The learner stays on in every variant.
 base: scenarios/flat.yaml
 mode: inprocess
 cases:
