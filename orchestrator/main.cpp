@@ -305,6 +305,17 @@ int bench_security(double duration, int runs) {
   return p50[true].empty() || p50[false].empty() ? 1 : 0;
 }
 
+// Replaces this process by a product script (argv: the interpreter, the script, its arguments); returns 1 if it
+// cannot.
+int exec_python(std::vector<std::string> argv) {
+  std::vector<char*> a;
+  for (auto& s : argv) a.push_back(s.data());
+  a.push_back(nullptr);
+  execv(a[0], a.data());
+  std::cerr << "orchestrator: cannot run " << argv[0] << " " << argv[1] << ": " << std::strerror(errno) << "\n";
+  return 1;
+}
+
 // `orchestrator report RUN_DIR...`: the figures, one-page report and 3-D replay page of runs (tools/report.py, which
 // redoes the analysis with analyze_run when it is missing or stale); with video, each page rendered to an MP4 too.
 int report_command(const std::vector<std::string>& dirs, const std::string& out, bool video) {
@@ -313,12 +324,7 @@ int report_command(const std::vector<std::string>& dirs, const std::string& out,
   if (!out.empty()) argv.insert(argv.end(), {"--out", out});
   if (video) argv.push_back("--video");
   argv.insert(argv.end(), dirs.begin(), dirs.end());
-  std::vector<char*> a;
-  for (auto& s : argv) a.push_back(s.data());
-  a.push_back(nullptr);
-  execv(a[0], a.data());
-  std::cerr << "orchestrator: cannot run " << argv[0] << " " << script << ": " << std::strerror(errno) << "\n";
-  return 1;
+  return exec_python(argv);
 }
 
 // `orchestrator sweep SWEEP.yaml`: many runs of a scenario on Dask distributed, tabulated (tools/sweep.py, which runs
@@ -330,12 +336,7 @@ int sweep_command(const std::string& file, int workers, const std::string& sched
   if (workers > 0) argv.insert(argv.end(), {"--workers", std::to_string(workers)});
   if (!scheduler.empty()) argv.insert(argv.end(), {"--scheduler", scheduler});
   if (!out.empty()) argv.insert(argv.end(), {"--out", out});
-  std::vector<char*> a;
-  for (auto& s : argv) a.push_back(s.data());
-  a.push_back(nullptr);
-  execv(a[0], a.data());
-  std::cerr << "orchestrator: cannot run " << argv[0] << " " << script << ": " << std::strerror(errno) << "\n";
-  return 1;
+  return exec_python(argv);
 }
 
 }  // namespace
