@@ -119,7 +119,10 @@ class SimulatorProcess : public TickTransport {
         const auto leg = p.rfind("leg_", 0) == 0 ? leg_index(p.substr(4)) : std::nullopt;
         const bool alive = leg ? dds::alive_writers(command_[static_cast<std::size_t>(*leg)]) > 0
                                : dds::alive_writers(reflex_live_) > 0;
-        if (!running[p] || !alive) missing += (missing.empty() ? "" : ", ") + p;
+        if (!running[p] || !alive)
+          missing += (missing.empty() ? "" : ", ") + p +
+                     (!running[p] ? (alive ? " (no RUNNING status)" : " (no RUNNING status, its writer not alive)")
+                                  : " (RUNNING, its writer not alive)");
       }
       if (missing.empty()) return true;
       std::this_thread::sleep_for(5ms);
