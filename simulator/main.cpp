@@ -249,6 +249,29 @@ class SimulatorProcess : public TickTransport {
     last_body_ = b;
   }
 
+  // One controller per leg: the writer of the leg's commands used is the leg's owner. A command from another
+  // writer is refused while the owner lives and answers (two controllers of one leg, started by hand or by a
+  // compose mistake, are never mixed); it takes the leg over once the owner has gone (no other writer of the
+  // leg's commands alive, and no answer from the owner for two ticks), or after a scheduled kill of the leg.
+  bool from_owner(std::size_t i, const dds::fdds::InstanceHandle_t& writer, std::uint32_t tick) {
+    // The liveliness is asked only of a command from another writer: the owner's own pass at once.
+    const bool gone = owner_[i] == dds::fdds::InstanceHandle_t{} ||
+                      (static_cast<long>(tick) - owner_tick_[i] >= 2 && dds::alive_writers(command_[i]) <= 1);
+    if (writer == owner_[i] || gone) {
+      owner_[i] = writer;
+      return true;
+    }
+    ++foreign_;
+    if (!duplicate_told_[i]) {
+      duplicate_told_[i] = true;
+      const std::string what = std::string(leg_name(static_cast<int>(i))) +
+                               ": a second controller of this leg answers; its commands are refused";
+      std::cerr << "simulator: " << what << "\n";
+      event(plant_time_, "duplicate_controller", what);
+    }
+    return false;
+  }
+
   // Takes every command waiting; the ones of this tick fill `got`, and the newest of any tick is the set point.
   // A command of another run, of a tick not sent yet, or of a tick no newer than one already used (a stale
   // sample, or a repeat) is ignored: it never takes the place of a newer answer.
@@ -261,7 +284,7 @@ class SimulatorProcess : public TickTransport {
         if (c.run() != run_ || c.tick() > tick) continue;
         if (!from_owner(i, writer, tick)) continue;
         if (static_cast<long>(c.tick()) <= newest_command_[i]) {
-          stale_ += static_cast<long>(c.tick()) < newest_command_[i];  // a repeat (an answer to a resend) is not
+          stale_ += static_cast<long>(c.tick()) < newest_command_[i];  // counted unless a repeat (a resend's answer)
           continue;
         }
         newest_command_[i] = static_cast<long>(c.tick());
@@ -281,27 +304,6 @@ class SimulatorProcess : public TickTransport {
   }
 
   dds::Node node_;
-  // One controller per leg: the writer of the leg's commands used is the leg's owner. A command from another
-  // writer is refused while the owner lives and answers (two controllers of one leg, started by hand or by a
-  // compose mistake, are never mixed); it takes the leg over once the owner has gone (no other writer of the
-  // leg's commands alive, and no answer from the owner for two ticks), or after a scheduled kill of the leg.
-  bool from_owner(std::size_t i, const dds::fdds::InstanceHandle_t& writer, std::uint32_t tick) {
-    const bool gone = dds::alive_writers(command_[i]) <= 1 && static_cast<long>(tick) - owner_tick_[i] >= 2;
-    if (owner_[i] == dds::fdds::InstanceHandle_t{} || writer == owner_[i] || gone) {
-      owner_[i] = writer;
-      return true;
-    }
-    ++foreign_;
-    if (!duplicate_told_[i]) {
-      duplicate_told_[i] = true;
-      const std::string what = std::string(leg_name(static_cast<int>(i))) +
-                               ": a second controller of this leg answers; its commands are refused";
-      std::cerr << "simulator: " << what << "\n";
-      event(plant_time_, "duplicate_controller", what);
-    }
-    return false;
-  }
-
   dds::fdds::DataReader* control_;
   dds::fdds::DataReader* status_in_;
   dds::fdds::DataWriter* body_;
