@@ -250,29 +250,6 @@ std::vector<double> column(const std::string& dir, const std::string& name) {
   return v;
 }
 
-// A leg or the reflex was seen lost during the run (its 200 ms liveliness lapsed). On a loaded machine that happens
-// without any fault, and such a run no longer equals the in-process run, which has no such lapse.
-bool liveliness_lapsed(const std::string& dir) {
-  const std::string ev = slurp(dir + "/events.csv");
-  if (ev.find(",leg_lost,") != std::string::npos || ev.find(",reflex_lost,") != std::string::npos) return true;
-  // A leg that never matched the body reflex (a secured start-up Fast DDS 2.9.1 left incomplete for that pair)
-  // went on without it, and computed its commands without the reflex (summary.json's reflex_missed): the run is
-  // then not the in-process one either (docs/security.md).
-  const std::string summary = slurp(dir + "/summary.json");
-  const auto at = summary.find("\"reflex_missed\": ");
-  return at != std::string::npos && std::stol(summary.substr(at + 17)) > 0;
-}
-
-// The run's telemetry equals the in-process reference, unless a liveliness lapse or a leg without the reflex made
-// the run another one (said, not compared).
-void expect_reference_unless_lapsed(const std::string& dir, const std::vector<std::string>& reference) {
-  if (liveliness_lapsed(dir))
-    std::cout << "a liveliness lapse or a leg without the reflex (events.csv, summary.json): not compared with the "
-                 "in-process run\n";
-  else
-    EXPECT_EQ(rows_without_loop_us(dir + "/telemetry.csv"), reference);
-}
-
 }  // namespace
 
 // The script is idempotent: a second call changes no file and says nothing; the documents are signed by the CA

@@ -141,12 +141,30 @@ TEST(Distributed, ImpairedRunHasTheConfiguredDelayAndLoss) {
   for (const auto& e : fs::directory_iterator(impaired + "/figures")) png = png || e.path().extension() == ".png";
   EXPECT_TRUE(png) << "no figure in " << impaired << "/figures";
 
-  const double p50_plain = json_number(slurp(plain + "/summary.json"), "loop_us_p50");
-  const double p50_imp = json_number(slurp(impaired + "/summary.json"), "loop_us_p50");
-  std::cout << "loop_us p50: " << p50_plain << " plain, " << p50_imp << " impaired\n";
-  // At least the two one-way delays (a physical bound); the loose upper bound only catches a runaway.
-  EXPECT_GE(p50_imp - p50_plain, 2 * delay_ms * 1000 * 0.95);
-  EXPECT_LE(p50_imp - p50_plain, 2 * delay_ms * 1000 + 50000);
+  // Every sensor sample reached its leg, and every command the simulator, no sooner than the configured delay
+  // after it was sent (a physical lower bound, which load only raises; the plain run's are far below it). Read
+  // from each run's own latency.csv: a comparison of two runs' times would rest on the machine being as busy in
+  // both.
+  auto min_latency = [](const std::string& dir, int column) {
+    std::ifstream f(dir + "/latency.csv");
+    std::string line;
+    std::getline(f, line);
+    double lo = 1e18;
+    while (std::getline(f, line)) {
+      std::stringstream ls(line);
+      std::string x;
+      for (int k = 0; k <= column && std::getline(ls, x, ','); ++k) {
+      }
+      lo = std::min(lo, std::stod(x));
+    }
+    return lo;
+  };
+  const double to_leg = min_latency(impaired, 2), to_sim = min_latency(impaired, 4);
+  std::cout << "least one-way latency, impaired: to the leg " << to_leg << " us, to the simulator " << to_sim
+            << " us; plain: " << min_latency(plain, 2) << " and " << min_latency(plain, 4) << " us\n";
+  EXPECT_GE(to_leg, delay_ms * 1000 * 0.95);
+  EXPECT_GE(to_sim, delay_ms * 1000 * 0.95);
+  EXPECT_LT(min_latency(plain, 2), delay_ms * 1000 * 0.95) << "the plain run is not delayed";
 
   // The impaired processes' own counts, from their logs: the loss matches the configured rate.
   double sent = 0, dropped = 0;
