@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <csignal>
 #include <fcntl.h>
 #include <stdexcept>
@@ -195,5 +197,13 @@ inline void expect_reference_unless_lapsed(const std::string& dir, const std::ve
     EXPECT_EQ(rows_without_loop_us(dir + "/telemetry.csv"), reference);
 }
 
+
+inline // A number after `key` in a JSON text (the first occurrence after `after`), NaN if absent.
+double json_number(const std::string& text, const std::string& key, const std::string& after = "") {
+  const auto from = after.empty() ? 0 : text.find("\"" + after + "\"");
+  const auto k = text.find("\"" + key + "\"", from == std::string::npos ? 0 : from);
+  if (k == std::string::npos) return std::nan("");
+  return std::strtod(text.c_str() + text.find(':', k) + 1, nullptr);
+}
 
 }  // namespace neuroloco_test

@@ -420,13 +420,6 @@ class BadLeg {
   long answered_ = -1;
 };
 
-// The number after "key": in text (summary.json's flat objects), or -1.
-long json_count(const std::string& text, const std::string& key) {
-  const auto k = text.find("\"" + key + "\"");
-  if (k == std::string::npos) return -1;
-  return std::stol(text.substr(text.find(':', k) + 1));
-}
-
 }  // namespace
 
 // A leg whose controller answers non-finite, out-of-range and stale commands: the plant holds the leg's last good
@@ -460,10 +453,10 @@ TEST(MalformedSamples, ALegAnsweringNonFiniteOutOfRangeOrStaleCommandsIsRefusedC
   }
   ASSERT_TRUE(st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0) << slurp(orch.out);
   const std::string summary = slurp(dir + "/summary.json");
-  EXPECT_EQ(json_count(summary, "refused"), bad.nonfinite) << summary;  // each answered a tick and was used
-  EXPECT_GE(json_count(summary, "clamped"), bad.beyond) << summary;
-  EXPECT_EQ(json_count(summary, "stale"), bad.stale) << summary;
-  EXPECT_EQ(json_count(summary, "foreign"), 0) << summary;
+  EXPECT_EQ(json_number(summary, "refused"), bad.nonfinite) << summary;  // each answered a tick and was used
+  EXPECT_GE(json_number(summary, "clamped"), bad.beyond) << summary;
+  EXPECT_EQ(json_number(summary, "stale"), bad.stale) << summary;
+  EXPECT_EQ(json_number(summary, "foreign"), 0) << summary;
   EXPECT_EQ(bad.nonfinite, 36);  // ticks 1, 6, ..., 176 of the 180
   // The plant stayed finite throughout: every column is, but the commands as RF sent them (q_cmd1-3).
   std::ifstream f(dir + "/telemetry.csv");

@@ -114,14 +114,6 @@ TEST(Distributed, LatencyOfEveryTickIsRecordedAndAddsUp) {
     EXPECT_NE(summary.find(k), std::string::npos) << k;
 }
 
-// A number after `key` in a JSON text (the first occurrence after `after`), NaN if absent.
-double json_number(const std::string& text, const std::string& key, const std::string& after = "") {
-  const auto from = after.empty() ? 0 : text.find("\"" + after + "\"");
-  const auto k = text.find("\"" + key + "\"", from == std::string::npos ? 0 : from);
-  if (k == std::string::npos) return std::nan("");
-  return std::strtod(text.c_str() + text.find(':', k) + 1, nullptr);
-}
-
 // Impaired links (scenario key impair): the round trip grows by twice the one-way delay, the transports drop
 // the configured share of datagrams, and the run still completes with its figures.
 TEST(Distributed, ImpairedRunHasTheConfiguredDelayAndLoss) {

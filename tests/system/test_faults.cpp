@@ -367,9 +367,7 @@ TEST(Faults, ASecondControllerOfALegIsRefusedAndRecorded) {
   ASSERT_TRUE(seen) << "no duplicate_controller event: " << slurp(dir + "/events.csv") << slurp(dup.out);
   ASSERT_TRUE(st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0) << slurp(orch.out);
   const std::string summary = slurp(dir + "/summary.json");
-  const auto k = summary.find("\"foreign\": ");
-  ASSERT_NE(k, std::string::npos) << summary;
-  EXPECT_GT(std::stol(summary.substr(k + 11)), 0) << summary;
+  EXPECT_GT(json_number(summary, "foreign"), 0) << summary;  // NaN if absent fails too
   std::string log;
   ASSERT_EQ(run(orchestrator_run("inprocess", inp, domain, sets), &log), 0) << log;
   const auto a = rows_without_loop_us(dir + "/telemetry.csv"), b = rows_without_loop_us(inp + "/telemetry.csv");
