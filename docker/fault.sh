@@ -7,13 +7,17 @@
 #       service's container (SIGKILL, as `docker-compose kill` does), `restart_due,<process>` starts it again
 #       (as `docker-compose start`: a fresh process in the same container). Ends when the orchestrator's
 #       container has exited.
+#       With --stack NAME (or NEUROLOCO_STACK) the containers are the tasks of a Docker Swarm stack
+#       (docker/stack.yaml): the kill is the same, and the start is Swarm's own: at `restart_due` this waits for
+#       the new task's container that Swarm started in place of the killed one and records it as `rescheduled`.
+#       The container must run on this node (a kill on another node is reported, not done).
 #   docker/fault.sh kill SERVICE [--at T] [--restart-after S] [--run DIR] [--project NAME]
 #       Kills SERVICE (leg_rf, body_reflex, or a process name, leg_RF) now, or once the simulated time of the
 #       run (DIR, else the newest run directory; its telemetry.csv) reaches T; starts it again S simulated
 #       seconds later. In lockstep the simulator does not wait for such a kill, so it lands later in simulated
 #       time than asked: a scenario's `faults:` is exact.
 #
-# Each action appends `wall_ns,action,process` (action kill or restart; wall_ns CLOCK_REALTIME in ns, the
+# Each action appends `wall_ns,action,process` (action kill, restart or rescheduled; wall_ns CLOCK_REALTIME in ns, the
 # engine's time of the container's death or start) to DIR/injections.csv.
 # The project is COMPOSE_PROJECT_NAME (or --project), as for docker-compose itself; the runs folder is
 # NEUROLOCO_RUNS (default runs/ of the repository), as compose.yaml mounts it.
@@ -30,6 +34,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --run) run=$2; shift ;;
     --project) project=$2; shift ;;
+    --stack) stack=$2; shift ;;
     --at) at=$2; shift ;;
     --restart-after) restart_after=$2; shift ;;
     -h|--help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
@@ -50,7 +55,7 @@ orchestrator_running() {
     orchestrator_id=$(container_of orchestrator)
     if [ -z "$orchestrator_id" ]; then
       [ $(($(date +%s) - started_at)) -lt 300 ] && return 0  # not created yet: keep waiting
-      say "no orchestrator container in project '$project' after 300 s"
+      say "no orchestrator container in ${stack:+stack '$stack'}${stack:-project '$project'} after 300 s"
       return 1
     fi
   fi
@@ -89,15 +94,37 @@ act() {  # kill|restart process
     return 0
   fi
   id=$(container_of "$service")
-  [ -n "$id" ] || { say "project '$project' has no container for $service"; return 1; }
+  if [ -z "$id" ]; then
+    if [ -n "$stack" ]; then
+      say "stack '$stack' has no container of $service on this node ($(docker service ps --filter desired-state=running \
+        --format '{{.Node}}' "${stack}_$service" 2>/dev/null | head -n 1 || true)): kill it on its own node"
+    else
+      say "project '$project' has no container for $service"
+    fi
+    return 1
+  fi
+  local action=$1
   case "$1" in
     kill) docker kill --signal KILL "$id" >/dev/null || { say "docker kill $service failed"; return 1; }
-          when=$(docker inspect -f '{{.State.FinishedAt}}' "$id") ;;
-    restart) docker start "$id" >/dev/null || { say "docker start $service failed"; return 1; }
-             when=$(docker inspect -f '{{.State.StartedAt}}' "$id") ;;
+          when=$(docker inspect -f '{{.State.FinishedAt}}' "$id")
+          killed_id=$id ;;
+    restart)
+      if [ -n "$stack" ]; then  # Swarm starts a new task after the service's restart delay: wait for it
+        action=rescheduled
+        local waited=0
+        while [ "$id" = "${killed_id:-}" ] || [ "$(docker inspect -f '{{.State.Running}}' "$id" 2>/dev/null)" != true ]; do
+          [ "$waited" -lt 1200 ] || { say "Swarm started no new task of $service within 120 s"; return 1; }
+          sleep 0.1
+          waited=$((waited + 1))
+          id=$(container_of "$service")
+        done
+      else
+        docker start "$id" >/dev/null || { say "docker start $service failed"; return 1; }
+      fi
+      when=$(docker inspect -f '{{.State.StartedAt}}' "$id") ;;
   esac
-  record "$(date -d "$when" +%s%N)" "$1" "$(process_of "$service")"
-  say "$1 $service ($(process_of "$service")) at $when"
+  record "$(date -d "$when" +%s%N)" "$action" "$(process_of "$service")"
+  say "$action $service ($(process_of "$service")) at $when"
 }
 
 if [ "$mode" = kill ]; then
