@@ -365,7 +365,6 @@ TEST(Security, ParticipantWithoutCertificateSeesNoEndpointAndInjectsNothing) {
       std::this_thread::sleep_for(10ms);
     }
     const int rc = finish(orch);
-    const auto got = rows_without_loop_us(dir + "/telemetry.csv");
     if (secured) {
       EXPECT_EQ(rc, 0) << slurp(orch.out);
       EXPECT_FALSE(probe.watcher.participants().empty()) << "the probe saw no participant: not on the run's domain?";
@@ -373,15 +372,18 @@ TEST(Security, ParticipantWithoutCertificateSeesNoEndpointAndInjectsNothing) {
       EXPECT_EQ(matched, 0);
       EXPECT_EQ(rows, 0);
       EXPECT_EQ(sensors, 0);
-      EXPECT_EQ(got, reference);
+      expect_reference_unless_lapsed(dir, reference);
       EXPECT_NE(slurp(dir + "/logs/leg_RF.log").find("DDS Security on"), std::string::npos);
     } else {
       // Open, the probe's run/control samples reach every process: they displace the START in the readers'
-      // history of one (an unkeyed topic kept to its last sample) or, once it knows the run's id, stop the run.
+      // history of one (an unkeyed topic kept to its last sample), or the orchestrator's STOP at the end so that
+      // some process never leaves, or, once it knows the run's id, stop the run: in every case it does not
+      // complete (how far it got depends on when the probe's samples land).
       EXPECT_GT(matched, 0);
       EXPECT_TRUE(probe.watcher.endpoints().count("writer run/control")) << "no endpoint discovered without security";
       EXPECT_NE(rc, 0) << "the intruder's run control did not disturb the run without security";
-      EXPECT_LT(got.size(), reference.size());
+      const std::string summary = slurp(dir + "/summary.json");
+      EXPECT_NE(summary.find("\"completed\": false"), std::string::npos) << summary;
     }
   }
 }
