@@ -454,9 +454,14 @@ int main(int argc, char** argv) {
     lo.sets = {"duration=10", "timing=lockstep"};
     lo.report = false;
     if (run_command(lo) != 0) return 1;
+    RunOptions in = lo;  // the same scenario in one process: the plant's and the circuits' part of a tick
+    in.out = std::string(tmp) + "/inprocess";
+    in.mode = "inprocess";
+    if (run_command(in) != 0) return 1;
     b.self = (bin_dir() / "orchestrator").string();
     b.domain = claim_domain(-1);
     b.loop_run_dir = lo.out;
+    b.inprocess_run_dir = in.out;
     const int rc = bench_latency(b);
     fs::remove_all(tmp);
     return rc;

@@ -14,6 +14,7 @@
 #include <thread>
 #include <unistd.h>
 
+#include "analysis/json.hpp"
 #include "common/dds.hpp"
 #include "common/process.hpp"
 #include "common/stats.hpp"
@@ -141,6 +142,15 @@ std::string row(const char* name, const Stats& s) {
   return buf;
 }
 
+// wall_s / ticks of a run directory's summary.json, in microseconds: the mean wall time of one of its ticks.
+double wall_us_per_tick(const std::string& dir) {
+  std::ifstream f(dir + "/summary.json");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const analysis::Json t = analysis::Json::parse(ss.str()).at("timing");
+  return 1e6 * t.at("wall_s").as_number() / t.at("ticks").as_number();
+}
+
 }  // namespace
 
 int bench_echo(int domain, const std::string& transport) {
@@ -175,6 +185,9 @@ int bench_latency(const BenchOptions& o) {
   const Stats fan = stats_of(dds_round_trips(o.self, o.domain, dds::Transport::kShm, o.samples, 4));
   std::printf("%s", row("Fast DDS fan-out to 4 echoes, shm", fan).c_str());
   std::fflush(stdout);
+  const Stats fan_udp = stats_of(dds_round_trips(o.self, o.domain, dds::Transport::kUdp, o.samples, 4));
+  std::printf("%s", row("Fast DDS fan-out to 4 echoes, UDPv4", fan_udp).c_str());
+  std::fflush(stdout);
   Stats loop;
   if (!o.loop_run_dir.empty()) {
     // loop_us of a lockstep run made by the caller: column 'loop_us' of its telemetry, the running ticks.
@@ -194,6 +207,16 @@ int bench_latency(const BenchOptions& o) {
   std::printf(", fan-out to 4 / ping-pong shm %.2f", fan.p50 / shm.p50);
   if (loop.n) std::printf(", loop / ping-pong shm %.2f, loop / fan-out to 4 %.2f", loop.p50 / shm.p50, loop.p50 / fan.p50);
   std::printf("\n");
+  if (!o.loop_run_dir.empty() && !o.inprocess_run_dir.empty()) {
+    // The runs use UDPv4 (dds::Node's default), so the UDPv4 fan-out is their floor's DDS part.
+    const double plant = wall_us_per_tick(o.inprocess_run_dir), full = wall_us_per_tick(o.loop_run_dir);
+    const double floor = fan_udp.p50 + plant;
+    std::printf("a whole lockstep tick, wall_s / ticks of the same scenario's runs (microseconds):\n");
+    std::printf("  %-52s %9.1f\n", "in-process tick: the plant and the circuits", plant);
+    std::printf("  %-52s %9.1f\n", "floor: fan-out to 4 over UDPv4 (p50) + plant tick", floor);
+    std::printf("  %-52s %9.1f\n", "full lockstep tick over DDS", full);
+    std::printf("full tick / floor %.2f, full tick / plant tick %.2f\n", full / floor, full / plant);
+  }
   return 0;
 }
 

@@ -22,12 +22,7 @@ work=${1:-$(mktemp -d /tmp/compose_e2e.XXXXXX)}
 t0=$(now_s)
 step() { echo "compose_e2e [+$(elapsed_since "$t0") s]: $*"; }
 skip() { echo "compose_e2e: SKIPPED: $*"; exit 77; }
-failures=0
-check() {  # description, command...
-  local what=$1
-  shift
-  if "$@"; then echo "  ok: $what"; else echo "  FAILED: $what"; failures=$((failures + 1)); fi
-}
+source "$here/checks.sh"
 
 docker info >/dev/null 2>&1 || skip "no Docker engine answers (docker info failed); this test needs one (docker/README.md)"
 [ ${#compose_cmd[@]} -gt 0 ] || skip "neither docker-compose nor the docker compose plugin is installed"
@@ -77,22 +72,9 @@ COMPOSE_PROJECT_NAME="${prefix}_build" compose build -q simulator
 step "image built in $(elapsed_since "$tb") s ($(docker image inspect -f '{{.Size}}' "${NEUROLOCO_IMAGE:-neuroloco:latest}" | awk '{ printf "%.2f GB", $1 / 1e9 }'))"
 
 # The checks every run directory passes.
-has_figures() { compgen -G "$1/figures/*.png" >/dev/null; }
 check_run_dir() {  # dir
   local d=$1
-  check "scenario.yaml" test -s "$d/scenario.yaml"
-  check "telemetry.csv has duration x control_rate rows" /usr/bin/python3 - "$d" <<'EOF'
-import csv, sys, yaml
-d = sys.argv[1]
-s = yaml.safe_load(open(f"{d}/scenario.yaml"))
-want = round(float(s["duration"]) * float(s["control_rate"]))
-rows = list(csv.reader(open(f"{d}/telemetry.csv")))
-print(f"    telemetry.csv: {len(rows) - 1} rows, {want} expected (duration {s['duration']} s x {s['control_rate']} Hz)")
-sys.exit(0 if rows and rows[0][:2] == ["tick", "t"] and len(rows) - 1 == want else 1)
-EOF
-  check "events.csv" grep -q '^t,kind,detail' "$d/events.csv"
-  check "summary.json is JSON" /usr/bin/python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$d/summary.json"
-  check "figures/*.png" has_figures "$d"
+  check_run_files "$d"
   check "every container exited 0" /usr/bin/python3 - "$d/logs/exit_codes.txt" <<'EOF'
 import sys
 lines = [l.split() for l in open(sys.argv[1]) if l.strip()]
@@ -120,25 +102,7 @@ step "fault run: status $rc, $(elapsed_since "$tr") s"
 check "the fault run's status is 0" test "$rc" -eq 0
 d="$NEUROLOCO_RUNS/fault"
 check_run_dir "$d"
-check "events.csv: leg_lost RF, then leg_rejoined RF" /usr/bin/python3 - "$d/events.csv" <<'EOF'
-import csv, sys
-ev = list(csv.DictReader(open(sys.argv[1])))
-for e in ev:
-    if e["kind"] in ("fault_due", "restart_due", "leg_lost", "leg_rejoined"):
-        print(f"    t={e['t']} {e['kind']} {e['detail']}")
-lost = [float(e["t"]) for e in ev if e["kind"] == "leg_lost" and e["detail"] == "RF"]
-back = [float(e["t"]) for e in ev if e["kind"] == "leg_rejoined" and e["detail"] == "RF"]
-sys.exit(0 if len(lost) == 1 and len(back) == 1 and lost[0] < back[0] else 1)
-EOF
-check "injections.csv: kill leg_RF, then restart leg_RF" /usr/bin/python3 - "$d/injections.csv" <<'EOF'
-import sys
-lines = [l.strip() for l in open(sys.argv[1]) if l.strip()]
-print("    " + "\n    ".join(lines))
-rows = [l.split(",") for l in lines[1:]]
-ok = (lines[0] == "wall_ns,action,process" and [r[1:] for r in rows] == [["kill", "leg_RF"], ["restart", "leg_RF"]]
-      and int(rows[0][0]) < int(rows[1][0]))
-sys.exit(0 if ok else 1)
-EOF
+check_fault_run "$d" restart
 
 step "impaired links, 6 s (delay 4 ms, loss 5 %)"
 tr=$(now_s)

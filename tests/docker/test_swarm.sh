@@ -11,11 +11,12 @@
 #      Swarm (not by the script), 12 s in all;
 # and checks each run directory (scenario.yaml, telemetry.csv with duration x control_rate rows, summary.json,
 # figures), that each process's last task ended complete with status 0, that the flat run's telemetry is the
-# in-process run's of the same scenario value for value (BIN_DIR/orchestrator, but the loop_us column), that each
-# leg was placed on a node labelled for it; for the fault run leg_lost and then leg_rejoined of RF in
+# compose run's (docker/compose_run.sh) and the in-process run's (BIN_DIR/orchestrator) of the same scenario, value
+# for value but the loop_us column, that each leg was placed on a node labelled for it; for the fault run leg_lost and then leg_rejoined of RF in
 # events.csv, the kill and then Swarm's new task of leg_RF in injections.csv, and leg_RF's two tasks, the killed
-# one failed (137) and the new one complete (0). Exits 77 (skipped) without a Docker engine, or when the engine
-# is in a swarm it does not manage. The stacks it makes are named nl_test_<its pid>_... and removed at its exit.
+# one failed (137) and the new one complete (0). It leaves the swarm as it found it: one it made is left again,
+# and the leg labels it added to the nodes of an existing swarm are removed. Exits 77 (skipped) without a Docker
+# engine, when the engine is in a swarm it does not manage, or when swarm mode cannot start. The stacks it makes are named nl_test_<its pid>_... and removed at its exit.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/../../docker/lib.sh"
@@ -26,12 +27,7 @@ t0=$(now_s)
 step() { echo "swarm_e2e [+$(elapsed_since "$t0") s]: $*"; }
 skip() { echo "swarm_e2e: SKIPPED: $*"; exit 77; }
 say() { step "$*"; }
-failures=0
-check() {  # description, command...
-  local what=$1
-  shift
-  if "$@"; then echo "  ok: $what"; else echo "  FAILED: $what"; failures=$((failures + 1)); fi
-}
+source "$here/checks.sh"
 
 docker info >/dev/null 2>&1 || skip "no Docker engine answers (docker info failed); this test needs one (docker/README.md)"
 [ ${#compose_cmd[@]} -gt 0 ] || skip "neither docker-compose nor the docker compose plugin is installed (it builds the image)"
@@ -60,14 +56,32 @@ cleanup() {
     case "$s" in "${prefix}"_*) docker stack rm "$s" >/dev/null 2>&1 || true ;; esac
   done
 }
+# The swarm as the test found it: none (one is made here and left at the end), or one whose nodes' leg labels
+# (neuroloco.leg.*) are put back as they were (swarm_run.sh labels the nodes of legs that have none).
+leg_labels() {  # node id and its neuroloco.leg.* labels, a line per node
+  docker node ls -q | xargs -r docker node inspect -f \
+    '{{.ID}}{{range $k, $v := .Spec.Labels}} {{$k}}={{$v}}{{end}}' |
+    awk '{ for (i = 2; i <= NF; i++) if ($i ~ /^neuroloco\.leg\./) print $1, $i }'
+}
+labels_before=""
 leave() {
   cleanup
-  if [ "$made_swarm" = 1 ]; then docker swarm leave --force >/dev/null 2>&1 || true; fi
+  if [ "$made_swarm" = 1 ]; then
+    docker swarm leave --force >/dev/null 2>&1 || true
+  else
+    local id label
+    leg_labels | while read -r id label; do
+      grep -qxF "$id $label" <<<"$labels_before" || docker node update --label-rm "${label%%=*}" "$id" >/dev/null 2>&1 || true
+    done
+  fi
 }
 trap leave EXIT
 if [ "$made_swarm" = 1 ]; then
-  swarm_init
+  swarm_init || skip "swarm mode cannot start on this engine (docker swarm init failed)"
   step "made a swarm of this node alone ($(docker info -f '{{.Swarm.NodeAddr}}')); left at the end"
+else
+  labels_before=$(leg_labels)
+  step "the engine's swarm: $(docker node ls -q | wc -l) node(s); leg labels it has are kept, those added are removed at the end"
 fi
 
 rm -rf "$work"
@@ -77,22 +91,9 @@ export COMPOSE_PROJECT_NAME="${prefix}_build"
 step "base image and image"
 build_image
 
-has_figures() { compgen -G "$1/figures/*.png" >/dev/null; }
 check_run_dir() {  # dir, processes whose runs end by a kill and a new task (space separated)
   local d=$1
-  check "scenario.yaml" test -s "$d/scenario.yaml"
-  check "telemetry.csv has duration x control_rate rows" /usr/bin/python3 - "$d" <<'EOF'
-import csv, sys, yaml
-d = sys.argv[1]
-s = yaml.safe_load(open(f"{d}/scenario.yaml"))
-want = round(float(s["duration"]) * float(s["control_rate"]))
-rows = list(csv.reader(open(f"{d}/telemetry.csv")))
-print(f"    telemetry.csv: {len(rows) - 1} rows, {want} expected")
-sys.exit(0 if rows and rows[0][:2] == ["tick", "t"] and len(rows) - 1 == want else 1)
-EOF
-  check "summary.json is JSON, the run completed" /usr/bin/python3 -c \
-    'import json, sys; sys.exit(0 if json.load(open(sys.argv[1]))["timing"]["completed"] else 1)' "$d/summary.json"
-  check "figures/*.png" has_figures "$d"
+  check_run_files "$d"
   check "each process's tasks: one complete with status 0${2:+, after a failed (137) one for $2}" \
     /usr/bin/python3 - "$d/logs/exit_codes.txt" "$2" <<'EOF'
 import sys
@@ -123,18 +124,30 @@ check "each leg on a node labelled for it" bash -c '
   for leg in RF RH LF LH; do
     [ -n "$(docker node ls -q --filter "node.label=neuroloco.leg.$leg=yes")" ] || { echo "    no node for $leg"; exit 1; }
   done'
+step "the same flat run under compose, and in-process"
+tr=$(now_s)
+COMPOSE_PROJECT_NAME="${prefix}_compose" bash "$docker_dir/compose_run.sh" scenarios/flat.yaml --no-build \
+  --name flat_compose --set duration=6 >"$work/flat_compose.log" 2>&1 || true
 "$bin/orchestrator" run "$repo_dir/scenarios/flat.yaml" --mode inprocess --no-figures --set duration=6 \
   --out "$work/flat_inprocess" >"$work/flat_inprocess.log" 2>&1 || true
-check "the swarm run's telemetry is the in-process run's (but loop_us)" /usr/bin/python3 - "$d" "$work/flat_inprocess" <<'EOF'
-import csv, sys
+step "compose and in-process runs: $(elapsed_since "$tr") s"
+check "the swarm run's telemetry is the compose run's and the in-process run's (but loop_us)" \
+  /usr/bin/python3 - "$d" "$NEUROLOCO_RUNS/flat_compose" "$work/flat_inprocess" <<'EOF'
+import csv, os, sys
 def rows(d):
+    if not os.path.exists(f"{d}/telemetry.csv"):
+        return []
     r = list(csv.reader(open(f"{d}/telemetry.csv")))
     keep = [i for i, c in enumerate(r[0]) if c != "loop_us"]
     return [[row[i] for i in keep] for row in r]
-a, b = rows(sys.argv[1]), rows(sys.argv[2])
-diff = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), None)
-print(f"    {len(a)} and {len(b)} lines" + ("" if diff is None else f"; first difference at line {diff + 1}"))
-sys.exit(0 if len(a) == len(b) > 1 and diff is None else 1)
+swarm = rows(sys.argv[1])
+ok = len(swarm) > 1
+for what, d in (("compose", sys.argv[2]), ("in-process", sys.argv[3])):
+    other = rows(d)
+    diff = next((i for i, (x, y) in enumerate(zip(swarm, other)) if x != y), None)
+    print(f"    swarm {len(swarm)} lines, {what} {len(other)}" + ("" if diff is None else f"; first difference at line {diff + 1}"))
+    ok &= len(other) == len(swarm) and diff is None
+sys.exit(0 if ok else 1)
 EOF
 
 step "fault experiment (tests/docker/fault_short.yaml)"
@@ -145,25 +158,7 @@ step "fault run: status $rc, $(elapsed_since "$tr") s"
 check "the fault run's status is 0" test "$rc" -eq 0
 d="$NEUROLOCO_RUNS/fault"
 check_run_dir "$d" "leg_RF"
-check "events.csv: leg_lost RF, then leg_rejoined RF" /usr/bin/python3 - "$d/events.csv" <<'EOF'
-import csv, sys
-ev = list(csv.DictReader(open(sys.argv[1])))
-for e in ev:
-    if e["kind"] in ("fault_due", "restart_due", "leg_lost", "leg_rejoined"):
-        print(f"    t={e['t']} {e['kind']} {e['detail']}")
-lost = [float(e["t"]) for e in ev if e["kind"] == "leg_lost" and e["detail"] == "RF"]
-back = [float(e["t"]) for e in ev if e["kind"] == "leg_rejoined" and e["detail"] == "RF"]
-sys.exit(0 if len(lost) == 1 and len(back) == 1 and lost[0] < back[0] else 1)
-EOF
-check "injections.csv: kill leg_RF, then Swarm's new task of leg_RF" /usr/bin/python3 - "$d/injections.csv" <<'EOF'
-import sys
-lines = [l.strip() for l in open(sys.argv[1]) if l.strip()]
-print("    " + "\n    ".join(lines))
-rows = [l.split(",") for l in lines[1:]]
-ok = (lines[0] == "wall_ns,action,process" and [r[1:] for r in rows] == [["kill", "leg_RF"], ["rescheduled", "leg_RF"]]
-      and int(rows[0][0]) < int(rows[1][0]))
-sys.exit(0 if ok else 1)
-EOF
+check_fault_run "$d" rescheduled
 
 cleanup
 left=$(docker ps -aq --filter "label=com.docker.stack.namespace=${prefix}_flat"; docker ps -aq --filter "label=com.docker.stack.namespace=${prefix}_fault")

@@ -425,3 +425,30 @@ TEST(Distributed, PausedLegIsLostThenRejoinsAndTheRunCompletes) {
   EXPECT_EQ(rows_without_loop_us(dir + "/telemetry.csv").size(), 40u * 60u + 1u);
 }
 
+
+// `orchestrator bench latency` sets the full lockstep tick (wall_s / ticks of a DDS run) beside its floor, the
+// UDPv4 fan-out to four and back plus the plant's tick (wall_s / ticks of the same scenario in-process): the floor
+// row is that sum, and the ratio printed is the full tick over it. (What the figures are is the machine's; that
+// they are put together so is the bench's.)
+TEST(Bench, LatencyPrintsTheFloorOfAWholeTickBesideTheFullTick) {
+  std::string out;
+  ASSERT_EQ(run({kBin + "/orchestrator", "bench", "latency", "--samples", "200"}, &out), 0) << out;
+  // The number after a row's name (the first column: p50 for the round trips).
+  auto value = [&](const std::string& name) {
+    const auto at = out.find(name);
+    return at == std::string::npos ? std::nan("") : std::strtod(out.c_str() + at + name.size(), nullptr);
+  };
+  const double fan_udp = value("Fast DDS fan-out to 4 echoes, UDPv4");
+  const double plant = value("in-process tick: the plant and the circuits");
+  const double floor = value("floor: fan-out to 4 over UDPv4 (p50) + plant tick");
+  const double full = value("full lockstep tick over DDS");
+  const double ratio = value("full tick / floor");
+  ASSERT_TRUE(std::isfinite(fan_udp) && std::isfinite(plant) && std::isfinite(floor) && std::isfinite(full) &&
+              std::isfinite(ratio))
+      << out;
+  EXPECT_GT(fan_udp, 0);
+  EXPECT_GT(plant, 0);
+  EXPECT_NEAR(floor, fan_udp + plant, 0.11) << out;  // each printed to 0.1 us
+  EXPECT_NEAR(ratio, full / floor, 0.006) << out;     // printed to 0.01
+  EXPECT_GT(full, plant) << "the DDS tick cannot be shorter than the plant's part of it: " << out;
+}
