@@ -48,6 +48,29 @@ constexpr double kSecuredAttempt_s = 10.0;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+const char* state_name(std::uint8_t state) {
+  switch (state) {
+    case msg::STATUS_STARTING: return "STARTING";
+    case msg::STATUS_READY: return "READY";
+    case msg::STATUS_RUNNING: return "RUNNING";
+    case msg::STATUS_FINISHED: return "FINISHED";
+    case msg::STATUS_FAILED: return "FAILED";
+    case msg::STATUS_STOPPED: return "STOPPED";
+  }
+  return "unknown";
+}
+
+// The last status each process reported, for a run that stalls: "simulator RUNNING, leg_RF READY, ...", with
+// "none" for a process that reported nothing.
+std::string last_statuses(const std::map<std::string, std::string>& last) {
+  std::string out;
+  for (const auto& name : process_names()) {
+    const auto it = last.find(name);
+    out += (out.empty() ? "" : ", ") + name + " " + (it == last.end() ? "none" : it->second);
+  }
+  return out;
+}
+
 std::uint64_t fresh_run_id() {
   std::random_device rd;
   std::uint64_t id = (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^ static_cast<std::uint64_t>(getpid());
@@ -230,22 +253,36 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   auto t_attempt = Clock::now();
   std::map<std::string, bool> ready;
   for (const auto& name : process_names()) ready[name] = false;
+  std::map<std::string, std::string> last_status;  // of each process, as state name and run: for a stall
+  // START goes to the six processes' run control readers. Attached, the processes were READY before this process
+  // existed, and one could see its status writer well before its run control reader matched the START's writer:
+  // a run once stalled before tick 0 with the simulator and two legs never having started it (the other three
+  // had). So the START waits for every process's reader to be matched as well.
+  const int processes = static_cast<int>(process_names().size());
   while (true) {
     msg::ProcessStatus st;
     while (dds::take_one(rec.status, st))
-      if (ours(st) && st.state() >= msg::STATUS_READY) ready[st.name()] = true;
+      if (ours(st)) {
+        if (st.state() >= msg::STATUS_READY) ready[st.name()] = true;
+        last_status[st.name()] = state_name(st.state());
+      }
     std::string missing;
     for (const auto& [name, ok] : ready)
       if (!ok) missing += (missing.empty() ? "" : ", ") + name;
-    if (missing.empty() && dds::matched_writers(rec.telemetry) > 0) break;
+    const int control_readers = dds::matched_readers(rec.control);
+    if (missing.empty() && dds::matched_writers(rec.telemetry) > 0 && control_readers >= processes) break;
     if (stop_requested()) return fail("interrupted while waiting for the processes");
     const double window = attempt < attempts ? std::min(o.discovery_timeout_s, kSecuredAttempt_s) : o.discovery_timeout_s;
     std::string why;
     if (Child* c = reap(children))
       why = failed_child(*c);
     else if (seconds_since(t_attempt) > window)
-      why = "these processes were not discovered and ready within " + std::to_string(window) +
-            " s: " + (missing.empty() ? "the simulator's telemetry writer" : missing) + " (logs in " + logs.string() + ")";
+      why = "these processes were not discovered and ready within " + std::to_string(window) + " s: " +
+            (!missing.empty()                              ? missing
+             : dds::matched_writers(rec.telemetry) == 0 ? std::string("the simulator's telemetry writer")
+                                                          : "the run control's readers (" + std::to_string(control_readers) +
+                                                                " of " + std::to_string(processes) + " matched)") +
+            " (logs in " + logs.string() + ")";
     if (!why.empty()) {
       if (attempt >= attempts) return fail(attempts > 1 ? "start-up attempt " + std::to_string(attempt) + " of " +
                                                               std::to_string(attempts) + ": " + why
@@ -312,6 +349,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
     msg::ProcessStatus st;
     while (dds::take_one(rec.status, st)) {
       if (!ours(st) || (st.run() != run && st.run() != 0)) continue;
+      last_status[st.name()] = std::string(state_name(st.state())) + (st.run() == run ? " (this run)" : " (no run)");
       if (st.state() == msg::STATUS_FAILED) return fail(st.name() + " failed: " + st.detail());
       if (st.name() == "simulator" && st.state() == msg::STATUS_FINISHED && st.run() == run) {
         finished = true;
@@ -333,7 +371,8 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
     }
     if (!finished && seconds_since(last_row) > kStallTimeout_s)
       return fail("no telemetry for " + std::to_string(static_cast<int>(kStallTimeout_s)) + " s after tick " +
-                  std::to_string(next_tick - 1) + ": the run is stalled (logs in " + logs.string() + ")");
+                  std::to_string(next_tick - 1) + ": the run is stalled; the processes' last statuses: " +
+                  last_statuses(last_status) + " (logs in " + logs.string() + ")");
     if (finished && rd.rows() >= ticks) break;
     if (finished && seconds_since(finished_at) > 5.0)
       return fail("the simulator finished but only " + std::to_string(rd.rows()) + " of " + std::to_string(ticks) +
