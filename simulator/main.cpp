@@ -117,12 +117,14 @@ class SimulatorProcess : public TickTransport {
       missing.clear();
       for (const auto& p : kPeers) {
         const auto leg = p.rfind("leg_", 0) == 0 ? leg_index(p.substr(4)) : std::nullopt;
-        const bool alive = leg ? dds::alive_writers(command_[static_cast<std::size_t>(*leg)]) > 0
-                               : dds::alive_writers(reflex_live_) > 0;
+        auto* reader = leg ? command_[static_cast<std::size_t>(*leg)] : reflex_live_;
+        const bool alive = dds::alive_writers(reader) > 0;
+        // Not alive: matched but its liveliness not asserted within the lease as this reader saw it, or not matched.
+        const std::string writer = dds::matched_writers(reader) > 0 ? "its writer matched, not alive" : "its writer not matched";
         if (!running[p] || !alive)
           missing += (missing.empty() ? "" : ", ") + p +
-                     (!running[p] ? (alive ? " (no RUNNING status)" : " (no RUNNING status, its writer not alive)")
-                                  : " (RUNNING, its writer not alive)");
+                     (!running[p] ? (alive ? " (no RUNNING status)" : " (no RUNNING status, " + writer + ")")
+                                  : " (RUNNING, " + writer + ")");
       }
       if (missing.empty()) return true;
       std::this_thread::sleep_for(5ms);
