@@ -62,14 +62,10 @@ rm -rf "$work"
 mkdir -p "$work"
 export NEUROLOCO_RUNS="$work/runs"
 
-step "base image"
-tb=$(now_s)
-bash "$docker_dir/make_base_image.sh" --tag "$base"
-step "base image ready in $(elapsed_since "$tb") s"
-step "image"
-tb=$(now_s)
-COMPOSE_PROJECT_NAME="${prefix}_build" compose build -q simulator
-step "image built in $(elapsed_since "$tb") s ($(docker image inspect -f '{{.Size}}' "${NEUROLOCO_IMAGE:-neuroloco:latest}" | awk '{ printf "%.2f GB", $1 / 1e9 }'))"
+say() { step "$*"; }  # build_image's messages
+step "base image and image"
+build_image
+step "the image is $(docker image inspect -f '{{.Size}}' "${NEUROLOCO_IMAGE:-neuroloco:latest}" | awk '{ printf "%.2f GB", $1 / 1e9 }')"
 
 # The checks every run directory passes.
 check_run_dir() {  # dir

@@ -87,7 +87,6 @@ fi
 rm -rf "$work"
 mkdir -p "$work"
 export NEUROLOCO_RUNS="$work/runs"
-export COMPOSE_PROJECT_NAME="${prefix}_build"
 step "base image and image"
 build_image
 
