@@ -59,8 +59,21 @@ orchestrator_running() {
       return 1
     fi
   fi
-  [ "$(docker inspect -f '{{.State.Running}}' "$orchestrator_id" 2>/dev/null)" = true ] ||
-    [ "$(docker inspect -f '{{.State.Status}}' "$orchestrator_id" 2>/dev/null)" = created ]
+  # One read of the state: two reads (Running, then Status) race a container going from created to running.
+  case "$(docker inspect -f '{{.State.Status}}' "$orchestrator_id" 2>/dev/null)" in
+    created|running|restarting) return 0 ;;
+  esac
+  # Under Swarm a failed task is replaced by a new container: follow it rather than the one that ended.
+  if [ -n "$stack" ]; then
+    local newer
+    newer=$(container_of orchestrator)
+    if [ -n "$newer" ] && [ "$newer" != "$orchestrator_id" ]; then
+      orchestrator_id=$newer
+      orchestrator_running
+      return
+    fi
+  fi
+  return 1
 }
 
 # The run directory: --run, else the first one that appears under the runs folder after this started.
