@@ -35,7 +35,8 @@ void append_csv_row(std::string& out, const TelemetryRecord& r) {
     out += l.contact ? ",1" : ",0";
     for (double v : {l.grf, l.foot_height, l.report.gamma1, l.report.o1, l.report.o2, l.report.fe, l.q[0], l.q[1],
                      l.q[2], l.report.q_cmd[0], l.report.q_cmd[1], l.report.q_cmd[2], l.report.rfx_hip2,
-                     l.report.rfx_knee, l.energy, l.foot[0], l.foot[1], l.foot[2]})
+                     l.report.rfx_knee, l.energy, l.foot[0], l.foot[1], l.foot[2], l.limited[0], l.limited[1],
+                     l.limited[2]})
       num(out, v);
   }
   num(out, r.loop_us);

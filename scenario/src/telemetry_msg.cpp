@@ -30,6 +30,7 @@ msg::TelemetryRow to_msg(const TelemetryRecord& r, std::uint64_t run) {
       t.q()[j] = l.q[j];
       t.q_cmd()[j] = l.report.q_cmd[j];
       t.foot()[j] = l.foot[j];
+      t.limited()[j] = l.limited[j];
     }
     t.rfx_hip2(l.report.rfx_hip2);
     t.rfx_knee(l.report.rfx_knee);
@@ -69,6 +70,7 @@ TelemetryRecord from_msg(const msg::TelemetryRow& m) {
       l.q[j] = t.q()[j];
       l.report.q_cmd[j] = t.q_cmd()[j];
       l.foot[j] = t.foot()[j];
+      l.limited[j] = t.limited()[j];
     }
     l.report.rfx_hip2 = t.rfx_hip2();
     l.report.rfx_knee = t.rfx_knee();

@@ -165,6 +165,7 @@ struct Plant::Impl {
   std::array<double, kLegs> grf_noise{};
   double roll_noise = 0, pitch_noise = 0;
   std::array<double, kLegs> servo_energy{};  // J since t = 0, per leg: the sum of |tau omega| dt of its servos
+  std::array<double, 3 * kLegs> servo_limited{};  // s since t = 0, per servo: the physics steps at its torque limit
 
   void draw_noise() {
     std::normal_distribution<double> n(0.0, 1.0);
@@ -191,8 +192,12 @@ struct Plant::Impl {
     }
     // The servos' work over the step, |tau omega| h with the torques of the step and the new velocities (the
     // cost of transport's numerator: a motor pays for braking as for driving).
-    for (std::size_t k = 0; k < force->servos.size(); ++k)
-      servo_energy[k / 3] += std::abs(force->servo_tau[k] * u_new[force->servos[k].u]) * h;
+    // And the time each spent at its torque limit (servo_torque clips to exactly +-effort).
+    for (std::size_t k = 0; k < force->servos.size(); ++k) {
+      const Servo& sv = force->servos[k];
+      servo_energy[k / 3] += std::abs(force->servo_tau[k] * u_new[sv.u]) * h;
+      if (sv.effort > 0 && std::abs(force->servo_tau[k]) >= sv.effort) servo_limited[k] += h;
+    }
     model->matter.multiplyByN(state, false, u_new, qdot);  // N(q) depends on q only: Position stage is valid
     Vector& q = state.updQ();
     for (int i = 0; i < q.size(); ++i) q[i] += h * qdot[i];
@@ -404,6 +409,7 @@ PlantSensors Plant::sensors() const {
     }
     s.enabled = f.servos[l * 3].enabled;
     s.energy = m.servo_energy[l];
+    for (std::size_t j = 0; j < 3; ++j) s.limited[j] = m.servo_limited[l * 3 + j];
     s.grf = f.grf[l] + m.grf_noise[l];
     s.force = f.foot_force[l].norm() + m.grf_noise[l];  // the same sensor noise as the vertical force's
     s.contact = f.grf[l] > m.p.contact_threshold;

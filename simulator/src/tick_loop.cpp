@@ -30,6 +30,7 @@ TelemetryRecord make_record(long tick, const sim::PlantSensors& s, const std::ar
     for (std::size_t j = 0; j < 3; ++j) {
       l.q[j] = ls.q[j];
       l.foot[j] = ls.foot[j];
+      l.limited[j] = ls.limited[j];
     }
   }
   r.loop_us = loop_us;

@@ -71,6 +71,37 @@ TEST(Locomotion, StepFiguresComeFromTheWindowOnly) {
 }
 
 // Without energy columns, or without a mass, there is no cost of transport; the window never starts before the drop.
+// The servos' time at the torque limit is counted in stance only: a knee at its limit 30 % of each stance tick
+// (and all of each swing tick, which does not count), hip1 10 %, hip2 never.
+TEST(Locomotion, TorqueLimitedShareIsOfTheStanceTimeOnly) {
+  Telemetry tel = walk(0.4, 0.0, 0.0, 25.0);
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const auto& contact = tel.legs[static_cast<std::size_t>(leg)].contact;
+    std::array<std::vector<double>*, 3> col{};
+    for (int j = 0; j < 3; ++j) {
+      col[static_cast<std::size_t>(j)] = &tel.extra[leg_column(leg, "limited" + std::to_string(j + 1))];
+      col[static_cast<std::size_t>(j)]->push_back(0.0);
+    }
+    for (std::size_t i = 1; i < tel.size(); ++i) {
+      const double dt = tel.t[i] - tel.t[i - 1];
+      const bool stance = contact[i] > 0.5;
+      col[0]->push_back(col[0]->back() + (stance ? 0.1 * dt : 0.0));
+      col[1]->push_back(col[1]->back());
+      col[2]->push_back(col[2]->back() + (stance ? 0.3 : 1.0) * dt);
+    }
+  }
+  const Locomotion lo = analyze_locomotion(tel, analyze(tel), 10.0, {28.2, 9.81});
+  for (const LegLocomotion& l : lo.legs) {
+    EXPECT_NEAR(l.limited_stance[0], 0.1, 1e-9);
+    EXPECT_NEAR(l.limited_stance[1], 0.0, 1e-12);
+    EXPECT_NEAR(l.limited_stance[2], 0.3, 1e-9);
+  }
+  // Telemetry without the columns (an older run) has no figure.
+  const Telemetry old = walk(0.4, 0.0, 0.0, 25.0);
+  const Locomotion without = analyze_locomotion(old, analyze(old), 10.0, {28.2, 9.81});
+  for (double v : without.legs[0].limited_stance) EXPECT_TRUE(std::isnan(v));
+}
+
 TEST(Locomotion, NoEnergyOrNoMassGivesNoCostOfTransportAndTheWindowStartsAtTheDrop) {
   SyntheticRun r;
   r.duration_s = 9;

@@ -480,6 +480,47 @@ TEST(Plant, ServoEnergyIsTheSumOfTheServosAbsoluteWork) {
   EXPECT_EQ(s.legs[3].energy, 0.0) << "the limp leg";
 }
 
+// Each servo's time at its torque limit counts the physics steps whose torque was clipped: with one physics step per
+// tick, a tick adds h exactly when the torque the sensors report (the one the next step applies, while the set point
+// is unchanged) is at the effort limit, and 0 otherwise. Standing never reaches the limit; slamming does.
+TEST(Plant, TorqueLimitedTimeCountsThePhysicsStepsAtTheLimit) {
+  const RobotDesc robot = load_urdf(kRobot);
+  PlantParams p = defaults();
+  p.substeps = 1;
+  Plant plant(kRobot, p, flat(), 60.0 * defaults().substeps, 0);
+  const double h = plant.physics_step();
+  const char* suffix[3] = {"_hip1", "_hip2", "_knee"};
+  PlantSensors s = plant.sensors();
+  double standing_limited = 0, slammed_limited = 0;
+  for (int n = 0; n < 1800; ++n) {
+    const bool slam = n >= 720;  // stand for 1 s, then slam from one extreme to the other every 0.25 s
+    std::array<LegSetPoint, kLegs> sp = pose(p);
+    const double sign = ((n - 720) / 180) % 2 ? 1.0 : -1.0;
+    if (slam)
+      for (auto& l : sp) l = {{2 * sign, -2 * sign, 2 * sign}};
+    const bool same_set_point = n > 0 && n != 720 && (!slam || (n - 720) % 180 != 0);
+    const PlantSensors next = plant.step(sp);
+    for (int leg = 0; leg < kLegs; ++leg) {
+      const LegSensors &a = s.legs[static_cast<std::size_t>(leg)], &b = next.legs[static_cast<std::size_t>(leg)];
+      for (int j = 0; j < 3; ++j) {
+        const double effort = robot.joint(std::string(kLegNames[static_cast<std::size_t>(leg)]) + suffix[j]).effort;
+        const double added = b.limited[j] - a.limited[j];
+        if (same_set_point) {
+          ASSERT_NEAR(added, std::abs(a.tau[j]) >= effort ? h : 0.0, 1e-12) << "leg " << leg << " joint " << j << " tick " << n;
+        }
+        ASSERT_GE(added, 0.0);
+        ASSERT_LE(added, h + 1e-12);
+      }
+    }
+    s = next;
+    if (n == 719)
+      for (const LegSensors& l : s.legs) standing_limited += l.limited[0] + l.limited[1] + l.limited[2];
+  }
+  for (const LegSensors& l : s.legs) slammed_limited = std::max({slammed_limited, l.limited[1], l.limited[2]});
+  EXPECT_EQ(standing_limited, 0.0) << "s: a standing servo is never at its limit";
+  EXPECT_GT(slammed_limited, 0.05) << "s: slamming a leg from one extreme to the other saturates its servos";
+}
+
 TEST(Plant, HalvingTheStepKeepsTheStandingFigures) {
   // The default step is adequate: at half the step, standing height and the fore/hind GRF split agree within
   // 5% (the scripted-trot distance is reported by plant_bench --mode accuracy).

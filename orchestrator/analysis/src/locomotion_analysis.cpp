@@ -19,6 +19,27 @@ double unwrapped_change(const std::vector<double>& a, std::size_t from, std::siz
 
 }  // namespace
 
+std::array<double, 3> stance_limited_share(const Telemetry& tel, int leg, std::size_t a, std::size_t b) {
+  std::array<double, 3> out{kNaN, kNaN, kNaN};
+  const auto& contact = tel.legs[static_cast<std::size_t>(leg)].contact;
+  std::array<const std::vector<double>*, 3> col{};
+  for (std::size_t j = 0; j < 3; ++j) {
+    const auto it = tel.extra.find(leg_column(leg, "limited" + std::to_string(j + 1)));
+    if (it == tel.extra.end() || it->second.size() != tel.size()) return out;
+    col[j] = &it->second;
+  }
+  double stance_s = 0;
+  std::array<double, 3> limited{};
+  for (std::size_t i = a + 1; i <= b && i < tel.size(); ++i) {
+    if (!(contact[i] > 0.5)) continue;
+    stance_s += tel.t[i] - tel.t[i - 1];
+    for (std::size_t j = 0; j < 3; ++j) limited[j] += (*col[j])[i] - (*col[j])[i - 1];
+  }
+  if (stance_s > 0)
+    for (std::size_t j = 0; j < 3; ++j) out[j] = limited[j] / stance_s;
+  return out;
+}
+
 Locomotion analyze_locomotion(const Telemetry& tel, const GaitSummary& gait, double window_s, const RunBody& body) {
   Locomotion out;
   out.mass_kg = body.mass_kg;
@@ -54,6 +75,7 @@ Locomotion analyze_locomotion(const Telemetry& tel, const GaitSummary& gait, dou
     lg.duty_factor = finite_median(duty);
     lg.swing_clearance_m = finite_median(clearance);
     if (lg.strides > 0) lg.stance_pieces_per_stride = pieces / lg.strides;
+    lg.limited_stance = stance_limited_share(tel, leg, a, i1);
     const auto col = tel.extra.find(leg_column(leg, "energy"));
     if (col != tel.extra.end() && col->second.size() == tel.size()) {
       lg.energy_j = col->second[i1] - col->second[a];

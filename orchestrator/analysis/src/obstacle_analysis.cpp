@@ -6,6 +6,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "analysis/locomotion_analysis.hpp"
+
 namespace neuroloco::analysis {
 namespace {
 
@@ -50,6 +52,7 @@ ObstacleStage stage_of(const Telemetry& tel, const std::string& name, std::size_
   st.yaw_max_abs = yaw;
   st.z_min = z_min;
   st.z_max = z_max;
+  for (int leg = 0; leg < kLegs; ++leg) st.limited_stance[static_cast<std::size_t>(leg)] = stance_limited_share(tel, leg, a, b);
   return st;
 }
 

@@ -18,6 +18,15 @@ Json per_leg(F value) {
   return o;
 }
 
+// Each servo's share of a leg's stance time at its torque limit: {hip1, hip2, knee}.
+Json joint_shares(const std::array<double, 3>& v) {
+  Json o = Json::object();
+  o.set("hip1", v[0]);
+  o.set("hip2", v[1]);
+  o.set("knee", v[2]);
+  return o;
+}
+
 Json gamma_section(const std::array<GammaStats, kLegs>& g) {
   Json o = Json::object();
   o.set("gamma_mean", per_leg([&](std::size_t l) { return Json(g[l].mean); }));
@@ -47,6 +56,14 @@ std::string fmt(double v, const char* f = "%.3f") {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
+}
+
+// " RF 12/3 ..." per leg, for the text summary: the stance shares (%) of knee and hip2 at their torque limit.
+std::string limited_text(const std::array<std::array<double, 3>, kLegs>& v) {
+  std::string o;
+  for (std::size_t l = 0; l < static_cast<std::size_t>(kLegs); ++l)
+    o += std::string(" ") + kLegNames[l] + " " + fmt(v[l][2] * 100, "%.0f") + "/" + fmt(v[l][1] * 100, "%.0f");
+  return o;
 }
 
 std::string csv_num(double v) {
@@ -136,6 +153,7 @@ Json summary_to_json(const GaitSummary& s) {
   loco.set("swing_clearance_m", per_leg([&](std::size_t l) { return Json(lo.legs[l].swing_clearance_m); }));
   loco.set("stance_pieces_per_stride", per_leg([&](std::size_t l) { return Json(lo.legs[l].stance_pieces_per_stride); }));
   loco.set("energy_leg_j", per_leg([&](std::size_t l) { return Json(lo.legs[l].energy_j); }));
+  loco.set("torque_limited_stance", per_leg([&](std::size_t l) { return joint_shares(lo.legs[l].limited_stance); }));
   root.set("locomotion", loco);
 
   Json stab = Json::object();
@@ -200,6 +218,7 @@ Json summary_to_json(const GaitSummary& s) {
       g.set("yaw_max_abs", st.yaw_max_abs);
       g.set("z_min", st.z_min);
       g.set("z_max", st.z_max);
+      g.set("torque_limited_stance", per_leg([&](std::size_t l) { return joint_shares(st.limited_stance[l]); }));
       stages.push_back(g);
     }
     j.set("stages", stages);
@@ -290,6 +309,9 @@ std::string human_summary(const GaitSummary& s) {
   for (const LegLocomotion& l : lo.legs) o += " " + fmt(l.swing_clearance_m * 1000, "%.0f");
   o += ", pieces/stride";
   for (const LegLocomotion& l : lo.legs) o += " " + fmt(l.stance_pieces_per_stride, "%.1f");
+  std::array<std::array<double, 3>, kLegs> lim{};
+  for (std::size_t l = 0; l < static_cast<std::size_t>(kLegs); ++l) lim[l] = lo.legs[l].limited_stance;
+  o += ", stance at the torque limit, knee/hip2 %:" + limited_text(lim);
   o += "\n";
   o += "stability: max |roll| " + fmt(s.stability.max_abs_roll) + " rad, max |pitch| " +
        fmt(s.stability.max_abs_pitch) + " rad, " +
@@ -318,7 +340,8 @@ std::string human_summary(const GaitSummary& s) {
          "; stages:";
     for (const ObstacleStage& st : ob.stages)
       o += " " + st.name + (st.reached ? "" : " (unfinished)") + " " + fmt(st.end_s - st.start_s, "%.1f") +
-           " s, max |pitch| " + fmt(st.pitch_max_abs, "%.2f") + ";";
+           " s, max |pitch| " + fmt(st.pitch_max_abs, "%.2f") + ", stance at the torque limit, knee/hip2 %:" +
+           limited_text(st.limited_stance) + ";";
     o += "\n";
   }
   return o;

@@ -19,9 +19,10 @@ namespace neuroloco {
 // append_csv_row() write them in this order; the analysis reads them by these names.
 inline constexpr std::array<const char*, 10> kTrunkColumns{"tick", "t",    "phase", "x",   "y",
                                                            "z",    "roll", "pitch", "yaw", "vx"};
-inline constexpr std::array<const char*, 20> kLegColumns{
-    "alive", "contact", "grf",    "foot_height", "gamma1",   "o1",       "o2",     "fe",     "q1",    "q2",
-    "q3",    "q_cmd1",  "q_cmd2", "q_cmd3",      "rfx_hip2", "rfx_knee", "energy", "foot_x", "foot_y", "foot_z"};
+inline constexpr std::array<const char*, 23> kLegColumns{
+    "alive",  "contact", "grf",    "foot_height", "gamma1",   "o1",       "o2",     "fe",
+    "q1",     "q2",      "q3",     "q_cmd1",      "q_cmd2",   "q_cmd3",   "rfx_hip2", "rfx_knee",
+    "energy", "foot_x",  "foot_y", "foot_z",      "limited1", "limited2", "limited3"};
 inline constexpr const char* kLoopColumn = "loop_us";
 
 // What a leg's controller reports with its command, named as in the circuit (LegOutput) and the paper.
@@ -47,6 +48,7 @@ struct LegRecord {
   LegReport report;
   std::array<double, 3> q{};
   std::array<double, 3> foot{};  // the foot's contact-sphere centre in the world (m): L_foot_x, L_foot_y, L_foot_z
+  std::array<double, 3> limited{};  // s since t = 0 that each servo (hip1, hip2, knee) spent at its torque limit
   LegLatency latency;
 };
 

@@ -31,6 +31,7 @@ struct LegSensors {
   double q[3], qd[3];     // joint angles (rad) and velocities (rad/s)
   double tau[3];          // servo torques applied (N m)
   double energy;          // J since t = 0: the sum over the physics steps of |tau omega| h of the leg's three servos
+  double limited[3];      // s since t = 0 that each servo (hip1, hip2, knee) spent at its torque limit
   double grf;             // vertical ground reaction force on the foot (N, continuous, >= 0 without noise)
   double force;           // magnitude of the foot's whole contact force, normal and tangential (N)
   bool contact;           // grf above plant.contact_threshold

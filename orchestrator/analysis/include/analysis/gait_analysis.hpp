@@ -214,6 +214,9 @@ struct ObstacleStage {
   double pitch_mean = kNaN, pitch_std = kNaN, pitch_max_abs = kNaN;
   double yaw_max_abs = kNaN;
   double z_min = kNaN, z_max = kNaN;
+  // Per leg (kLegNames order): the share of its stance time in the stage each servo (hip1, hip2, knee) spent at
+  // its torque limit (locomotion_analysis.hpp, stance_limited_share).
+  std::array<std::array<double, 3>, kLegs> limited_stance{};
 };
 
 struct ObstacleResult {
@@ -237,6 +240,7 @@ struct LegLocomotion {
   double swing_clearance_m = kNaN;         // median
   double stance_pieces_per_stride = kNaN;  // mean
   double energy_j = kNaN;                  // servo work of this leg in the window
+  std::array<double, 3> limited_stance{kNaN, kNaN, kNaN};  // hip1, hip2, knee: stance share at the torque limit
 };
 
 struct Locomotion {

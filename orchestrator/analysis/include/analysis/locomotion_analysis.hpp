@@ -9,7 +9,8 @@
 //                   displacement in the window (the lab's definition); m is the robot's mass from its URDF, g
 //                   the run's plant.gravity.
 //   per leg, over the strides wholly inside the window (gait_analysis.hpp's strides): median stride, median duty
-//                   factor, median swing clearance, mean stance pieces per stride.
+//                   factor, median swing clearance, mean stance pieces per stride; and the share of its stance
+//                   time each servo (hip1, hip2, knee) spent at its torque limit (stance_limited_share).
 // The window starts no earlier than the drop; NaN where a figure cannot be had (no stride, no energy column, no
 // mass, no displacement).
 #pragma once
@@ -26,6 +27,11 @@ struct RunBody {
   double mass_kg = kNaN;
   double gravity = 9.81;  // m/s^2, the plant's default when the scenario does not say
 };
+
+// The share of leg's stance time in the ticks (a, b] that each of its servos (hip1, hip2, knee) spent at its
+// torque limit: the sum of the L_limited<j> increments over the ticks flagged in contact, over their time. NaN
+// without the columns (telemetry of an older run) or without a stance tick.
+std::array<double, 3> stance_limited_share(const Telemetry& tel, int leg, std::size_t a, std::size_t b);
 
 Locomotion analyze_locomotion(const Telemetry& tel, const GaitSummary& gait, double window_s, const RunBody& body);
 

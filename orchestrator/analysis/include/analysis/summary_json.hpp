@@ -12,7 +12,8 @@
 //   motion: {distance_m, speed_last5_mps, speed_window_s}
 //   locomotion: {window: {start_s, end_s}, speed_mps, heading_change_rad, lateral_drift_m, displacement_m, energy_j,
 //                mass_kg, cost_of_transport, strides: {RF..}, stride_s: {RF..}, duty_factor: {RF..},
-//                swing_clearance_m: {RF..}, stance_pieces_per_stride: {RF..}, energy_leg_j: {RF..}}
+//                swing_clearance_m: {RF..}, stance_pieces_per_stride: {RF..}, energy_leg_j: {RF..},
+//                torque_limited_stance: {RF: {hip1, hip2, knee}, ..}}
 //               (locomotion_analysis.hpp: over the last locomotion_window_s)
 //   stability: {max_abs_roll, max_abs_pitch, min_z_m, fell, fall_time_s, fall_cause}
 //   learning: {gamma_mean: {RF..}, gamma_min: {..}, gamma_max: {..}  (final window),
@@ -22,7 +23,8 @@
 //   obstacle: {box: {near_x, far_x, height_m, width_m}, target_x, crossed, went_around, cross_t,
 //              cross_after_drop_s, x_max, fell,
 //              stages: [{name, start_s, end_s, reached, dx_m, roll_mean, roll_std, roll_max_abs, pitch_mean,
-//                        pitch_std, pitch_max_abs, yaw_max_abs, z_min, z_max}]}
+//                        pitch_std, pitch_max_abs, yaw_max_abs, z_min, z_max,
+//                        torque_limited_stance: {RF: {hip1, hip2, knee}, ..}}]}
 //             (obstacle_analysis.hpp; null for a run without a box)
 //   analysis: {drop_s, end_s, dt_s, ignored_trailing_lines, options: {every AnalysisOptions value}}
 #pragma once
