@@ -13,8 +13,9 @@ plant.noise.seed=N. It measures:
   - drop:     the paper's controller from its in-phase start (scenarios/flat.yaml): a fall, or rearing or
               rolling past 0.5 rad, in the first 5 s after the drop;
   - obstacle: the imposed walk onto a box of 50, 92 and 120 mm (scenarios/obstacle_imposed.yaml), with and
-              without the attitude reflexes (reflex.enabled=false), each seed; and the imposed trot onto the 92 mm
-              box, for comparison.
+              without the attitude reflexes (reflex.enabled=false), each seed; and the imposed trot
+              (scenarios/obstacle_trot_imposed.yaml) onto the 50 and 92 mm boxes, for comparison. Each row gives
+              the hind knees' share of their stance time at the torque limit (the largest of a run's stages).
 Writes OUT_DIR/locomotion.md (the tables; with --doc, also between the markers of that file) and OUT_DIR/runs/
 (one run directory per run; a run whose summary.json exists is reused, so a second call only re-tabulates).
 Progress goes to stderr. About 3 minutes on two cores with 10 seeds.
@@ -183,20 +184,28 @@ def measure_drop(runner, seeds):
     return out
 
 
-# The box under the imposed walk (the target), and under the imposed trot for comparison (--set cpg_start=trot
-# and the trot's CPG settings of scenarios/trot_imposed.yaml).
-TROT_ON_BOX = ["cpg_start=trot", "controller.MI=0.1461", "controller.beta=0.747", "controller.v=0.1156"]
-BOX_CASES = [("walk", h, rf) for h in HEIGHTS_MM for rf in (True, False)] + [("trot", 92, True), ("trot", 92, False)]
+# The box under the imposed walk (the target), and under the imposed trot for comparison.
+BOX_SCENARIO = {"walk": "scenarios/obstacle_imposed.yaml", "trot": "scenarios/obstacle_trot_imposed.yaml"}
+BOX_CASES = ([("walk", h, rf) for h in HEIGHTS_MM for rf in (True, False)]
+             + [("trot", h, rf) for h in (50, 92) for rf in (True, False)])
+
+
+def hind_knee_limited(ob):
+    """The largest share, over a run's obstacle stages, of a hind knee's stance time at its torque limit."""
+    shares = [num(((st.get("torque_limited_stance") or {}).get(leg) or {}).get("knee"))
+              for st in ob.get("stages", []) for leg in ("RH", "LH")]
+    shares = [x for x in shares if not math.isnan(x)]
+    return max(shares) if shares else float("nan")
 
 
 def measure_obstacle(runner, seeds):
     specs = []
     for g, h, rf in BOX_CASES:
         for s in seeds:
-            sets = [f"terrain.obstacle.height={h / 1000:.3f}"] + (TROT_ON_BOX if g == "trot" else [])
+            sets = [f"terrain.obstacle.height={h / 1000:.3f}"]
             if not rf:
                 sets.append("reflex.enabled=false")
-            specs.append((f"box{h}_{g}_{'reflex' if rf else 'none'}_s{s}", "scenarios/obstacle_imposed.yaml", s, sets))
+            specs.append((f"box{h}_{g}_{'reflex' if rf else 'none'}_s{s}", BOX_SCENARIO[g], s, sets))
     res = runner.run_all(specs)
     rows = []
     for g, h, rf in BOX_CASES:
@@ -209,6 +218,7 @@ def measure_obstacle(runner, seeds):
                  for o in ob]
         rows.append({"gait": g, "h": h, "reflex": rf, "n": len(seeds), "crossed": crossed, "times": times,
                      "falls": sum(fell(r) for r in runs), "xmax": xmax, "pitch": pitch,
+                     "knee_limited": [hind_knee_limited(o) for o in ob],
                      "around": sum(bool(o.get("went_around")) for o in ob)})
     return rows
 
@@ -267,7 +277,8 @@ def drop_table(rows):
 
 def obstacle_table(rows):
     out = ["| imposed gait | box | reflexes | crossed | time after the drop s | falls | went around | furthest x m | "
-           "max abs pitch rad |", "|---|---|---|---|---|---|---|---|---|"]
+           "max abs pitch rad | hind knee at its torque limit, % of stance |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         target = ""
         if r["gait"] == "walk" and r["h"] == 92 and r["reflex"]:
@@ -276,7 +287,7 @@ def obstacle_table(rows):
         out.append(f"| {r['gait']} | {r['h']} mm | {'on' if r['reflex'] else 'off'} | "
                    f"{r['crossed']} of {r['n']}{target} | "
                    f"{rng(r['times'], '{:.1f}')} | {r['falls']} | {r['around']} | {rng(r['xmax'])} | "
-                   f"{rng(r['pitch'])} |")
+                   f"{rng(r['pitch'])} | {rng([x * 100 for x in r['knee_limited']], '{:.0f}')} |")
     return out
 
 
@@ -307,7 +318,7 @@ def main():
     if "drop" in only:
         md += ["### The drop, with the paper's controller", ""] + drop_table(measure_drop(runner, seeds)) + [""]
     if "obstacle" in only:
-        md += ["### The box (scenarios/obstacle_imposed.yaml)", ""]
+        md += ["### The box (scenarios/obstacle_imposed.yaml, obstacle_trot_imposed.yaml)", ""]
         md += obstacle_table(measure_obstacle(runner, seeds)) + [""]
     text = "\n".join(md)
     path = os.path.join(a.out, "locomotion.md")

@@ -3,14 +3,16 @@
 
   research/tune/es_search.py OUT_DIR --scenario scenarios/walk_imposed.yaml --speed 0.25 \\
       --range controller.MI=0.09:0.18:0.13 --range controller.v=0.07:0.14:0.09 ... \\
-      [--seeds 1,2,3,4,5] [--gens 12] [--pop 10] [--sigma 0.12] [--rng 1] [--orchestrator build/bin/orchestrator]
+      [--set KEY=VALUE]... [--objective gait|box] [--seeds 1,2,3,4,5] [--gens 12] [--pop 10] [--sigma 0.12] [--rng 1] [--orchestrator build/bin/orchestrator]
 
 Each --range K=LO:HI:START is searched between LO and HI from START. A (mu/mu, lambda) strategy (mu = pop / 2,
 log weights, the step shrinking by 7 % a generation) runs each candidate in-process over the seeds (the landing
 phases) and scores it by the mean over seeds of its shortfalls against the targets: 5 for a fall; otherwise
 2 (speed short of --speed + 0.02) / --speed, (65 mm - the lowest foot's median clearance) / 60 mm, twice each
 foot's duty outside 0.47-0.73, stance pieces above 1, (|heading change| - 0.12) / 0.15 (each counted where
-positive). Writes OUT_DIR/log.jsonl (one line per candidate: score, settings, per-seed figures) and prints the
+positive). With --objective box the scenario has a box (terrain.obstacle) and a seed scores 0 if the trunk crossed it
+without a fall, else 1 plus the share of the way to the crossing target not covered (the obstacle section of
+summary.json). Writes OUT_DIR/log.jsonl (one line per candidate: score, settings, per-seed figures) and prints the
 best candidate each generation. The margins inside the targets keep the search off their edges.
 """
 import argparse
@@ -36,6 +38,23 @@ def figures(summary):
     pieces = [x if x is not None else 3.0 for x in lo["stance_pieces_per_stride"].values()]
     return dict(v=lo["speed_mps"], h=abs(lo["heading_change_rad"]), cl=min(clear), dmin=min(duty), dmax=max(duty),
                 pc=max(pieces))
+
+
+def box_figures(summary):
+    """The per-seed figures of a box run: crossed, fell, furthest x and the crossing target; None for a failed run."""
+    if summary is None or "obstacle" not in summary:
+        return None
+    o = summary["obstacle"]
+    return dict(crossed=bool(o["crossed"]), fell=bool(summary["stability"]["fell"]), x_max=o["x_max"],
+                target_x=o["target_x"])
+
+
+def box_shortfall(f):
+    if f is None:
+        return 2.0
+    if f["crossed"] and not f["fell"]:
+        return 0.0
+    return 1.0 + max(0.0, f["target_x"] - f["x_max"]) / f["target_x"]
 
 
 def shortfall(f, speed):
@@ -72,7 +91,7 @@ class Search:
         sets, seed, d = job
         cmd = [self.a.orchestrator, "run", self.a.scenario, "--mode", "inprocess", "--no-figures", "--out", d,
                "--set", f"seed={seed}", "--set", f"plant.noise.seed={seed}"]
-        for s in sets:
+        for s in self.a.set + sets:
             cmd += ["--set", s]
         shutil.rmtree(d, ignore_errors=True)
         p = subprocess.run(cmd, capture_output=True, text=True)
@@ -83,14 +102,17 @@ class Search:
         elif "bad scenario" in p.stderr:
             sys.exit(p.stderr.strip())
         shutil.rmtree(d, ignore_errors=True)
-        return figures(summary)
+        return box_figures(summary) if self.a.objective == "box" else figures(summary)
 
     def score(self, x, pool):
         self.count += 1
         sets = self.settings(x)
         jobs = [(sets, s, os.path.join(self.a.out, "runs", f"{self.count}-{s}")) for s in self.seeds]
         per_seed = list(pool.map(self.run, jobs))
-        total = float(np.mean([shortfall(f, self.a.speed) for f in per_seed]))
+        if self.a.objective == "box":
+            total = float(np.mean([box_shortfall(f) for f in per_seed]))
+        else:
+            total = float(np.mean([shortfall(f, self.a.speed) for f in per_seed]))
         with open(os.path.join(self.a.out, "log.jsonl"), "a") as f:
             f.write(json.dumps(dict(score=total, sets=sets, seeds=self.seeds, figures=per_seed)) + "\n")
         return total
@@ -100,8 +122,11 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("out")
     ap.add_argument("--scenario", required=True)
-    ap.add_argument("--speed", type=float, required=True, help="the speed target, m/s")
+    ap.add_argument("--objective", choices=["gait", "box"], default="gait",
+                    help="gait: the locomotion targets; box: crossing the scenario's box without a fall")
+    ap.add_argument("--speed", type=float, default=0.25, help="the speed target of --objective gait, m/s")
     ap.add_argument("--range", action="append", default=[], metavar="KEY=LO:HI:START")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a fixed override of every run")
     ap.add_argument("--seeds", default="1,2,3,4,5")
     ap.add_argument("--gens", type=int, default=12)
     ap.add_argument("--pop", type=int, default=10)
