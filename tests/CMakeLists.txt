@@ -10,7 +10,7 @@ function(neuroloco_test name)
 endfunction()
 
 neuroloco_test(test_common
-  SOURCES common/test_params.cpp common/test_vrn.cpp common/test_stats.cpp
+  SOURCES common/test_params.cpp common/test_vrn.cpp common/test_stats.cpp common/test_process.cpp
   LIBS neuroloco_common)
 
 # The impaired transport: its parser and schedule, and two DDS participants of one process (domain 187).

@@ -5,6 +5,8 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace neuroloco {
@@ -57,6 +59,28 @@ std::string scheduling_policy() {
     case SCHED_OTHER: return "SCHED_OTHER";
     default: return "policy " + std::to_string(policy);
   }
+}
+
+CpuTimes parse_cpu_times(const std::string& proc_stat) {
+  CpuTimes c;
+  std::istringstream in(proc_stat);
+  std::string label;
+  unsigned long long v[8] = {};  // user nice system idle iowait irq softirq steal
+  if (!(in >> label) || label != "cpu") return c;
+  for (auto& x : v)
+    if (!(in >> x)) return c;
+  c.busy = v[0] + v[1] + v[2] + v[5] + v[6];
+  c.idle = v[3] + v[4];
+  c.steal = v[7];
+  c.ok = true;
+  return c;
+}
+
+CpuTimes read_cpu_times() {
+  std::ifstream f("/proc/stat");
+  std::string line;
+  if (!std::getline(f, line)) return {};
+  return parse_cpu_times(line);
 }
 
 }  // namespace neuroloco

@@ -57,6 +57,7 @@ RunDirectory::RunDirectory(const std::string& dir, const Scenario& s, const std:
   std::ofstream(fs::path(dir) / "scenario.yaml") << s.to_yaml();
   loop_us_.reserve(static_cast<std::size_t>(s.ticks()));
   line_.reserve(4096);
+  cpu_start_ = read_cpu_times();
 }
 
 void RunDirectory::add_row(const TelemetryRecord& r) {
@@ -133,6 +134,24 @@ void RunDirectory::finish(const RunOutcome& o) {
   timing.set("tick_jitter_us_p50", o.jitter_p50_us);
   timing.set("tick_jitter_us_p99", o.jitter_p99_us);
   timing.set("tick_jitter_us_max", o.jitter_max_us);
+  // The host's CPU over the run, start-up included (all cores): a realtime run's late commands on a virtual
+  // machine often come with the hypervisor's steal rather than with our own load (docs/performance.md).
+  const CpuTimes cpu_end = read_cpu_times();
+  Json cpu = Json::object();
+  const double total = cpu_start_.ok && cpu_end.ok ? static_cast<double>(cpu_end.total() - cpu_start_.total()) : 0.0;
+  const double busy = total > 0 ? static_cast<double>(cpu_end.busy - cpu_start_.busy) / total : std::nan("");
+  const double steal = total > 0 ? static_cast<double>(cpu_end.steal - cpu_start_.steal) / total : std::nan("");
+  cpu.set("busy_share", busy);
+  cpu.set("steal_share", steal);
+  timing.set("host_cpu", cpu);
+  if (scenario_.run.timing == "realtime") {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "realtime: %ld late commands, %ld overruns, tick start jitter p99 %.0f us; the host's CPU %.0f %% "
+                  "busy, %.0f %% stolen by the hypervisor",
+                  o.late_commands, o.overruns, o.jitter_p99_us, busy * 100, steal * 100);
+    realtime_line_ = buf;
+  }
   Json root = Json::object();
   Json run = Json::object();
   run.set("name", scenario_.run.name);
@@ -174,7 +193,8 @@ std::string RunDirectory::headline() const {
   std::snprintf(buf, sizeof buf, "%s (%s, %s): %ld ticks, %.1f s simulated in %.2f s (%.1fx real time)",
                 scenario_.run.name.c_str(), mode_.c_str(), scenario_.run.timing.c_str(), rows_,
                 static_cast<double>(rows_) * scenario_.control_period(), wall_s_, rtf_);
-  return std::string(buf) + (summary_.empty() ? "" : "\n" + summary_);
+  return std::string(buf) + (realtime_line_.empty() ? "" : "\n" + realtime_line_) +
+         (summary_.empty() ? "" : "\n" + summary_);
 }
 
 Progress::Progress(bool enabled, double duration_s) : enabled_(enabled), duration_(duration_s) {}

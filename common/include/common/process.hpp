@@ -36,4 +36,16 @@ void reset_to_normal_scheduling();
 // This process's policy, e.g. "SCHED_FIFO 20" or "SCHED_OTHER".
 std::string scheduling_policy();
 
+// The host's CPU time since boot, all cores, in clock ticks (/proc/stat's first line). Steal is time a virtual
+// CPU wanted to run while the hypervisor ran something else: on a shared virtual machine it delays wake-ups, and
+// a realtime run's late commands with it. ok is false where /proc/stat cannot be read.
+struct CpuTimes {
+  bool ok = false;
+  unsigned long long busy = 0, idle = 0, steal = 0;  // user+nice+system+irq+softirq; idle+iowait; steal
+  unsigned long long total() const { return busy + idle + steal; }
+};
+CpuTimes read_cpu_times();
+// Parses /proc/stat's text (for tests); ok is false when its first line is not the "cpu" totals.
+CpuTimes parse_cpu_times(const std::string& proc_stat);
+
 }  // namespace neuroloco

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "analysis/gait_analysis.hpp"
+#include "common/process.hpp"
 #include "run/inprocess.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/telemetry.hpp"
@@ -61,7 +62,9 @@ class RunDirectory {
   long rows_ = 0;
   std::vector<double> loop_us_;
   std::string summary_, analysis_error_;
+  std::string realtime_line_;  // a realtime run's late commands and the host's CPU, for the headline
   double wall_s_ = 0, rtf_ = 0;
+  CpuTimes cpu_start_;  // the host's CPU times when the run directory was made
 };
 
 // Progress on a terminal: simulated time and real-time factor, redrawn in place a few times a second.
