@@ -96,6 +96,12 @@ class LegProcess {
         }
       } else if (c.command() == msg::CONTROL_STOP && c.run() == run_ && run_ != 0) {
         finished_ = true;  // the run is over; this process's work is done
+        // Stopped before a single tick: say what this leg saw of its peers, for the run's log (a run that
+        // never started shows the simulator's side in its message; this is the leg's).
+        if (!answered_)
+          std::cerr << name_ << ": stopped before its first tick: its command writer matched " << dds::matched_readers(command_)
+                    << " reader(s), its sensor reader " << dds::matched_writers(sensor_) << " writer(s), the reflex "
+                    << dds::alive_writers(reflex_) << " alive writer(s); ready " << (ready_ ? "yes" : "no") << "\n";
       }
     }
   }

@@ -146,7 +146,9 @@ class SimulatorProcess : public TickTransport {
     status_.publish(msg::STATUS_RUNNING, run_);
     std::string missing;
     if (!wait_for_peers(10s, missing)) {
-      status_.publish(msg::STATUS_FAILED, run_, "these processes did not start the run: " + missing);
+      const std::string why = "these processes did not start the run: " + missing;
+      std::cerr << "simulator: " << why << "\n";  // the log the orchestrator quotes when the simulator exits
+      status_.publish(msg::STATUS_FAILED, run_, why);
       return 1;
     }
     const bool lockstep = s.run.timing == "lockstep";
