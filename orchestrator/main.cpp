@@ -157,6 +157,8 @@ int run_command(const RunOptions& o) {
       d.bin_dir = bin_dir().string();
       // Attached, the domain is the one the others were started on ($NEUROLOCO_DOMAIN in docker/compose.yaml).
       d.domain = o.attach ? (o.domain >= 0 ? o.domain : neuroloco::dds::default_domain()) : claim_domain(o.domain);
+      if (const std::string w = neuroloco::dds::ephemeral_port_warning(d.domain); !w.empty())
+        std::cerr << "orchestrator: warning: " << w << "\n";
       d.attach = o.attach;
       d.discovery_timeout_s = o.discovery_timeout;
       d.security_dir = security_dir;

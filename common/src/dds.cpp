@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <stdexcept>
 #include <thread>
 #include <unistd.h>
@@ -248,6 +249,22 @@ int default_domain() {
   const long d = std::strtol(env, &end, 10);
   if (*end != '\0' || d < 0 || d > 232) throw std::runtime_error(std::string("NEUROLOCO_DOMAIN='") + env + "' is not a DDS domain id (0-232)");
   return static_cast<int>(d);
+}
+
+std::string ephemeral_port_warning(int domain, int lo, int hi) {
+  const int first = 7400 + 250 * domain, last = first + 249;
+  if (last < lo || first > hi) return "";
+  return "DDS domain " + std::to_string(domain) + " uses ports " + std::to_string(first) + "-" + std::to_string(last) +
+         ", within this machine's ephemeral port range " + std::to_string(lo) + "-" + std::to_string(hi) +
+         " (/proc/sys/net/ipv4/ip_local_port_range): another socket may take one, and the run would then discover "
+         "nothing; domains 1-99 are clear of the default range";
+}
+
+std::string ephemeral_port_warning(int domain) {
+  std::ifstream in("/proc/sys/net/ipv4/ip_local_port_range");
+  int lo = 0, hi = 0;
+  if (!(in >> lo >> hi)) return "";
+  return ephemeral_port_warning(domain, lo, hi);
 }
 
 }  // namespace neuroloco::dds

@@ -45,7 +45,7 @@ namespace rtps = eprosima::fastdds::rtps;
 using eprosima::fastrtps::rtps::Locator_t;
 using eprosima::fastrtps::rtps::octet;
 
-constexpr int kDomain = 230;  // outside the system tests' 100-199 and the runs' 1-99
+constexpr int kDomain = 100;  // below the ephemeral port range, beside the runs' 1-99; the system tests use 215-232
 
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
@@ -510,6 +510,24 @@ TEST(ImpairedTransportEnv, SelectsTheTransportOrNamesWhatIsWrong) {
     setenv("NEUROLOCO_TRANSPORT", ok, 1);
     EXPECT_EQ(error_of(Transport::kDefault), "") << ok;
   }
+}
+
+}  // namespace
+
+namespace {
+
+// The ports of domains 102-214 lie within Linux's default ephemeral range, where any program's socket can take one
+// at random; the runs' domains (1-99), this file's (100) and the system tests' (215-232) are clear of it.
+TEST(DdsDomain, PortsWithinTheEphemeralRangeAreNamed) {
+  using neuroloco::dds::ephemeral_port_warning;
+  const int lo = 32768, hi = 60999;  // Linux's default /proc/sys/net/ipv4/ip_local_port_range
+  for (int d = 0; d <= 100; ++d) EXPECT_EQ(ephemeral_port_warning(d, lo, hi), "") << d;
+  for (int d = 215; d <= 232; ++d) EXPECT_EQ(ephemeral_port_warning(d, lo, hi), "") << d;
+  for (int d = 102; d <= 214; ++d) EXPECT_NE(ephemeral_port_warning(d, lo, hi), "") << d;
+  const std::string w = ephemeral_port_warning(150, lo, hi);
+  EXPECT_NE(w.find("44900-45149"), std::string::npos) << w;
+  EXPECT_NE(w.find("32768-60999"), std::string::npos) << w;
+  EXPECT_EQ(ephemeral_port_warning(150, 1024, 4999), "") << "a machine whose range is elsewhere";
 }
 
 }  // namespace

@@ -314,7 +314,7 @@ TEST(Security, MissingCertificateIsAClearError) {
   ASSERT_EQ(run({"/bin/bash", kSrc + "/scripts/make_certs.sh", d}, &out), 0) << out;
   fs::remove(d + "/leg_RH.key");
   ::setenv(nd::kSecurityDirVariable, d.c_str(), 1);
-  const int rc = run({kBin + "/leg_controller", "--leg", "RH", "--domain", std::to_string(test_domain(40))}, &out);
+  const int rc = run({kBin + "/leg_controller", "--leg", "RH", "--domain", std::to_string(test_domain())}, &out);
   ::unsetenv(nd::kSecurityDirVariable);
   EXPECT_NE(rc, 0) << out;
   EXPECT_NE(out.find(d + "/leg_RH.key is missing"), std::string::npos) << out;
@@ -330,7 +330,7 @@ TEST(Security, ParticipantWithoutCertificateSeesNoEndpointAndInjectsNothing) {
   const auto reference = inprocess_reference();
   for (const bool secured : {true, false}) {
     SCOPED_TRACE(secured ? "security on" : "security off");
-    const int domain = test_domain(41 + (secured ? 0 : 1));
+    const int domain = test_domain(secured ? 0 : 1);
     Probe probe(domain, "intruder", std::nullopt);
     ASSERT_NE(probe.p, nullptr);
     auto* stop = probe.writer<msg::RunControlPubSubType>(nd::kControlTopic, nd::Role::kControl);
@@ -398,7 +398,7 @@ TEST(Security, ParticipantWithoutCertificateSeesNoEndpointAndInjectsNothing) {
 TEST(Security, LfLegIdentityCannotWriteTheRfCommand) {
   const int duration = 30;
   const auto reference = inprocess_reference(duration);
-  const int domain = test_domain(43);
+  const int domain = test_domain();
   {
     Probe p(domain, "leg_LF_probe", nd::security_files(certs(), "leg_LF"));
     ASSERT_NE(p.p, nullptr) << "the real LF identity was refused";
@@ -469,7 +469,7 @@ TEST(Security, LfLegIdentityCannotWriteTheRfCommand) {
 TEST(Security, StopFromAnyoneButTheOrchestratorIsIgnored) {
   const int duration = 30;
   const auto reference = inprocess_reference(duration);
-  const int domain = test_domain(44);
+  const int domain = test_domain();
   for (const char* name : {"simulator", "body_reflex", "leg_RF", "leg_LH"}) {
     Probe p(domain, std::string(name) + "_probe", nd::security_files(certs(), name));
     ASSERT_NE(p.p, nullptr) << name;
@@ -534,7 +534,7 @@ TEST(Security, SecuredLockstepRunEqualsUnsecuredRun) {
   std::string on, log;
   for (int attempt = 0; attempt < 3; ++attempt) {
     on = fresh_dir("secured_" + std::to_string(attempt));
-    ASSERT_EQ(run(orchestrator_run("dds", on, test_domain(45), {"duration=4", "hold_until=1", "security.enabled=true"}),
+    ASSERT_EQ(run(orchestrator_run("dds", on, test_domain(), {"duration=4", "hold_until=1", "security.enabled=true"}),
                   &log),
               0)
         << log;
@@ -542,7 +542,7 @@ TEST(Security, SecuredLockstepRunEqualsUnsecuredRun) {
     std::cout << "secured run " << attempt + 1 << ": a liveliness lapse or a leg without the reflex; made again\n";
   }
   ASSERT_FALSE(liveliness_lapsed(on)) << "three secured runs, none whole: " << slurp(on + "/summary.json");
-  ASSERT_EQ(run(orchestrator_run("dds", off, test_domain(45), {"duration=4", "hold_until=1", "security.enabled=false"}), &log), 0)
+  ASSERT_EQ(run(orchestrator_run("dds", off, test_domain(), {"duration=4", "hold_until=1", "security.enabled=false"}), &log), 0)
       << log;
   const auto a = rows_without_loop_us(on + "/telemetry.csv"), b = rows_without_loop_us(off + "/telemetry.csv");
   ASSERT_EQ(a.size(), 4u * 60u + 1u);

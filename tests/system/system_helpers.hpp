@@ -30,25 +30,32 @@ using namespace std::chrono_literals;
 inline const std::string kBin = NEUROLOCO_BIN_DIR;
 inline const std::string kSrc = NEUROLOCO_SOURCE_DIR;
 
-// A DDS domain of this test process's own, so parallel tests never see each other: the test process claims one of
-// two blocks of 50 domains, 100-149 or 150-199, with an exclusive lock on /tmp/neuroloco-test-domains-<b>.lock
-// held until it ends (a third test process waits for a block), and offset (0-49) picks a domain in its block.
-// Derived from the process id alone, two tests once shared a domain, and one's intruding participant stopped the
-// other's run. (The orchestrator claims its run's domain with a lock of its own, which waits; it does not guard
-// the participants a test makes itself.)
-inline int test_domain(int offset) {
+// A DDS domain of this test process's own, so parallel tests never see each other. The test process claims one
+// of three blocks of six domains, 215-220, 221-226 or 227-232, with an exclusive lock on
+// /tmp/neuroloco-test-domains-<b>.lock held until it ends (a fourth test process waits for a block); k (0-5) picks
+// the k-th domain of its block, for a test that needs more than one.
+// The blocks lie above the kernel's ephemeral port range (32768-60999 by default), as the runs' own domains
+// (1-99) lie below it: a domain's ports are 7400 + 250 d and the few above it, and those of domains 102-214 can be
+// taken at random by any program's socket (each DDS participant opens some). With the tests on 100-199 one test
+// of a loop of ten once discovered none of its processes. Derived from the process id alone, two tests once
+// shared a domain, and one's intruding participant stopped the other's run. (The orchestrator claims its run's
+// domain with a lock of its own, which waits; it does not guard the participants a test makes itself.)
+inline constexpr int kTestDomainBlocks = 3, kTestDomainsPerBlock = 6, kFirstTestDomain = 215;
+inline int test_domain(int k = 0) {
   static const int base = [] {
     for (int round = 0;; ++round)
-      for (int b = 0; b < 2; ++b) {
+      for (int b = 0; b < kTestDomainBlocks; ++b) {
         const std::string path = "/tmp/neuroloco-test-domains-" + std::to_string(b) + ".lock";
         const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
         if (fd < 0) continue;
-        if (::flock(fd, round == 0 ? LOCK_EX | LOCK_NB : LOCK_EX) == 0) return 100 + 50 * b;  // fd stays open
+        if (::flock(fd, round == 0 ? LOCK_EX | LOCK_NB : LOCK_EX) == 0)
+          return kFirstTestDomain + kTestDomainsPerBlock * b;  // fd stays open
         ::close(fd);
       }
   }();
-  if (offset < 0 || offset >= 50) throw std::out_of_range("test_domain offset " + std::to_string(offset) + " not in 0..49");
-  return base + offset;
+  if (k < 0 || k >= kTestDomainsPerBlock)
+    throw std::out_of_range("test_domain " + std::to_string(k) + " not in 0.." + std::to_string(kTestDomainsPerBlock - 1));
+  return base + k;
 }
 
 struct Proc {

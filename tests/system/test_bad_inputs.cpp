@@ -119,7 +119,7 @@ TEST(BadRobot, AUrdfThePlantCannotUseIsRefusedBeforeAnythingStarts) {
     for (const char* mode : {"dds", "inprocess"}) {
       const std::string dir = fresh_dir("badrobot");
       std::string out;
-      EXPECT_EQ(run(orchestrator_run(mode, dir, test_domain(23), {"robot=" + file}), &out), 2) << c.name << ": " << out;
+      EXPECT_EQ(run(orchestrator_run(mode, dir, test_domain(), {"robot=" + file}), &out), 2) << c.name << ": " << out;
       EXPECT_NE(out.find("orchestrator: bad scenario: " + named + ": "), std::string::npos) << c.name << ": " << out;
       EXPECT_NE(out.find(c.says), std::string::npos) << c.name << ": " << out;
       EXPECT_FALSE(fs::exists(dir)) << c.name << " " << mode << ": a run directory (and so processes)";
@@ -313,7 +313,7 @@ long expect_run_unaffected(const std::string& name, int domain,
 // on the same domain), of a tick the simulator has not sent yet, of a tick already past.
 TEST(MalformedSamples, CommandsOfAnotherRunOrTickDoNotChangeALockstepRun) {
   const long crafted = expect_run_unaffected(
-      "crafted_commands", test_domain(21), [](Intruder& in, std::uint64_t run, std::uint32_t tick) {
+      "crafted_commands", test_domain(), [](Intruder& in, std::uint64_t run, std::uint32_t tick) {
         in.command(run + 1, tick);                   // another run's nonce, this tick
         in.command(run, tick + 1000);                // far ahead
         in.command(run, 0xFFFFFFFFu);                // the last tick there could be
@@ -327,7 +327,7 @@ TEST(MalformedSamples, CommandsOfAnotherRunOrTickDoNotChangeALockstepRun) {
 // the body reflex read.
 TEST(MalformedSamples, SamplesOfAnotherRunDoNotChangeALockstepRun) {
   const long crafted = expect_run_unaffected(
-      "crafted_others", test_domain(22), [](Intruder& in, std::uint64_t run, std::uint32_t tick) {
+      "crafted_others", test_domain(), [](Intruder& in, std::uint64_t run, std::uint32_t tick) {
         for (const std::uint64_t other : {run + 1, run - 1, std::uint64_t{0}}) {
           in.sensor(other, tick + 1);
           in.reflex(other, tick);
@@ -341,7 +341,7 @@ TEST(MalformedSamples, SamplesOfAnotherRunDoNotChangeALockstepRun) {
 // leg controller and the body reflex do not answer them, and go on answering the simulator's own ticks.
 TEST(MalformedSamples, SamplesOfATickBeyondTheRunDoNotChangeALockstepRun) {
   const long crafted = expect_run_unaffected(
-      "crafted_beyond", test_domain(24), [](Intruder& in, std::uint64_t run, std::uint32_t tick) {
+      "crafted_beyond", test_domain(), [](Intruder& in, std::uint64_t run, std::uint32_t tick) {
         for (const std::uint32_t beyond : {0xFFFFFFFFu, 180u + tick, 1000000u}) {
           in.sensor(run, beyond);
           in.reflex(run, beyond);
@@ -437,7 +437,7 @@ class BadLeg {
 // set point at a non-finite one (Plant tests show it is exactly as if that one had been sent again) and clamps
 // one beyond a joint's range; the stale ones are ignored; each is counted in summary.json, and the run completes.
 TEST(MalformedSamples, ALegAnsweringNonFiniteOutOfRangeOrStaleCommandsIsRefusedClampedAndCounted) {
-  const int domain = test_domain(25);
+  const int domain = test_domain();
   const std::string d = std::to_string(domain), dir = fresh_dir("bad_leg");
   BadLeg bad(domain);
   std::vector<Proc> procs;

@@ -43,8 +43,8 @@ TEST(Distributed, LockstepDdsRunEqualsInProcessRun) {
   const std::vector<std::string> sets{"duration=7", "hold_until=2"};
   const std::string dds_dir = fresh_dir("dds"), inp_dir = fresh_dir("inproc");
   std::string log;
-  ASSERT_EQ(run(orchestrator_run("dds", dds_dir, test_domain(1), sets), &log), 0) << log;
-  ASSERT_EQ(run(orchestrator_run("inprocess", inp_dir, test_domain(1), sets), &log), 0) << log;
+  ASSERT_EQ(run(orchestrator_run("dds", dds_dir, test_domain(), sets), &log), 0) << log;
+  ASSERT_EQ(run(orchestrator_run("inprocess", inp_dir, test_domain(), sets), &log), 0) << log;
   const auto a = rows_without_loop_us(dds_dir + "/telemetry.csv");
   const auto b = rows_without_loop_us(inp_dir + "/telemetry.csv");
   ASSERT_EQ(a.size(), 7u * 60u + 1u);
@@ -67,8 +67,8 @@ TEST(Distributed, FeedbackVariantsOverDdsEqualTheirInProcessRuns) {
     const std::vector<std::string> sets{"duration=4", "hold_until=1", std::string("controller.feedback=") + variant};
     const std::string dds_dir = fresh_dir(std::string("dds_") + variant), inp_dir = fresh_dir(std::string("inp_") + variant);
     std::string log;
-    ASSERT_EQ(run(orchestrator_run("dds", dds_dir, test_domain(10), sets), &log), 0) << variant << ": " << log;
-    ASSERT_EQ(run(orchestrator_run("inprocess", inp_dir, test_domain(10), sets), &log), 0) << variant << ": " << log;
+    ASSERT_EQ(run(orchestrator_run("dds", dds_dir, test_domain(), sets), &log), 0) << variant << ": " << log;
+    ASSERT_EQ(run(orchestrator_run("inprocess", inp_dir, test_domain(), sets), &log), 0) << variant << ": " << log;
     const auto a = rows_without_loop_us(dds_dir + "/telemetry.csv");
     const auto b = rows_without_loop_us(inp_dir + "/telemetry.csv");
     ASSERT_EQ(a.size(), 4u * 60u + 1u) << variant;
@@ -82,7 +82,7 @@ TEST(Distributed, FeedbackVariantsOverDdsEqualTheirInProcessRuns) {
 TEST(Distributed, LatencyOfEveryTickIsRecordedAndAddsUp) {
   const std::string dir = fresh_dir("latency");
   std::string log;
-  ASSERT_EQ(run(orchestrator_run("dds", dir, test_domain(7), {"duration=3", "hold_until=1"}), &log), 0) << log;
+  ASSERT_EQ(run(orchestrator_run("dds", dir, test_domain(), {"duration=3", "hold_until=1"}), &log), 0) << log;
   std::ifstream f(dir + "/latency.csv");
   std::string line;
   std::getline(f, line);
@@ -123,8 +123,8 @@ TEST(Distributed, ImpairedRunHasTheConfiguredDelayAndLoss) {
   std::vector<std::string> with = sets;
   with.push_back("impair=delay_ms=4,loss=0.05,seed=7");
   std::string log;
-  ASSERT_EQ(run(orchestrator_run("dds", plain, test_domain(8), sets), &log), 0) << log;
-  auto argv = orchestrator_run("dds", impaired, test_domain(8), with);
+  ASSERT_EQ(run(orchestrator_run("dds", plain, test_domain(), sets), &log), 0) << log;
+  auto argv = orchestrator_run("dds", impaired, test_domain(), with);
   argv.erase(std::find(argv.begin(), argv.end(), "--no-figures"));
   ASSERT_EQ(run(argv, &log), 0) << log;
   EXPECT_EQ(rows_without_loop_us(impaired + "/telemetry.csv").size(), 3u * 60u + 1u);
@@ -183,11 +183,11 @@ TEST(Distributed, StaggeredStartsInAnyOrderGiveTheSameRun) {
   const std::vector<std::string> sets{"duration=4", "hold_until=1"};
   const std::string inp = fresh_dir("stagger_inproc");
   std::string log;
-  ASSERT_EQ(run(orchestrator_run("inprocess", inp, test_domain(9), sets), &log), 0) << log;
+  ASSERT_EQ(run(orchestrator_run("inprocess", inp, test_domain(), sets), &log), 0) << log;
   const auto reference = rows_without_loop_us(inp + "/telemetry.csv");
   std::mt19937 rng(20261213);
   for (int trial = 0; trial < 2; ++trial) {
-    const int domain = test_domain(9 + trial);
+    const int domain = test_domain(trial);
     std::vector<std::vector<std::string>> procs{{kBin + "/simulator"}, {kBin + "/body_reflex"}};
     for (const char* leg : {"RF", "RH", "LF", "LH"}) procs.push_back({kBin + "/leg_controller", "--leg", leg});
     std::shuffle(procs.begin(), procs.end(), rng);
@@ -235,7 +235,7 @@ TEST(Distributed, RefusesABadScenarioBeforeStartingAnyProcess) {
                         Case{"duration=nan", "not a finite number"}}) {
     const std::string dir = fresh_dir("bad");
     std::string log;
-    EXPECT_EQ(run(orchestrator_run("dds", dir, test_domain(2), {c.set}), &log), 2) << c.set << ": " << log;
+    EXPECT_EQ(run(orchestrator_run("dds", dir, test_domain(), {c.set}), &log), 2) << c.set << ": " << log;
     EXPECT_NE(log.find(c.expect), std::string::npos) << c.set << ": " << log;
     EXPECT_FALSE(fs::exists(dir)) << "a run directory (and so processes) for " << c.set;
   }
@@ -286,7 +286,7 @@ class DiscoveryWatcher : public eprosima::fastdds::dds::DomainParticipantListene
 // topics and the run control, and it writes only its own command and its status.
 TEST(Distributed, EachLegSubscribesOnlyToItsOwnTopics) {
   namespace fdds = eprosima::fastdds::dds;
-  const int domain = test_domain(4);
+  const int domain = test_domain();
   std::vector<Proc> procs;
   for (const char* leg : {"RF", "RH", "LF", "LH"})
     procs.push_back(start({kBin + "/leg_controller", "--leg", leg, "--domain", std::to_string(domain)},
@@ -340,7 +340,7 @@ TEST(Distributed, EachLegSubscribesOnlyToItsOwnTopics) {
 // with its run/status writer (its stop handlers are installed before its participant is made).
 TEST(Distributed, ProcessesExitCleanlyOnSigterm) {
   namespace fdds = eprosima::fastdds::dds;
-  const int domain = test_domain(3);
+  const int domain = test_domain();
   const std::string d = std::to_string(domain);
   const std::vector<std::pair<std::string, std::vector<std::string>>> cmds{
       {"leg_LH", {kBin + "/leg_controller", "--leg", "LH", "--domain", d}},
@@ -370,7 +370,7 @@ TEST(Distributed, ProcessesExitCleanlyOnSigterm) {
 // A run whose processes are all SIGKILLed mid-run leaves a telemetry.csv readable up to its last full row, and
 // nothing (shared memory, ports) in the way of the next run.
 TEST(Distributed, KilledRunLeavesReadableTelemetryAndNothingInTheWay) {
-  const int domain = test_domain(5);
+  const int domain = test_domain();
   const std::string dir = fresh_dir("killed");
   const Proc orch = start(orchestrator_run("dds", dir, domain, {"duration=120", "hold_until=1"}),
                           ::testing::TempDir() + "/killed.txt");
@@ -403,7 +403,7 @@ TEST(Distributed, KilledRunLeavesReadableTelemetryAndNothingInTheWay) {
 // it; when it answers again it rejoins (it is sent the current tick again) and the run completes.
 TEST(Distributed, PausedLegIsLostThenRejoinsAndTheRunCompletes) {
   const std::string dir = fresh_dir("paused");
-  const Proc orch = start(orchestrator_run("dds", dir, test_domain(6), {"duration=40", "hold_until=1"}),
+  const Proc orch = start(orchestrator_run("dds", dir, test_domain(), {"duration=40", "hold_until=1"}),
                           ::testing::TempDir() + "/paused.txt");
   const auto deadline = std::chrono::steady_clock::now() + 60s;
   while (std::chrono::steady_clock::now() < deadline && rows_without_loop_us(dir + "/telemetry.csv").size() < 300)

@@ -86,8 +86,8 @@ TEST(Faults, KilledAndRestartedLegRunEqualsInProcessRun) {
   const std::vector<std::string> sets{"duration=9", "hold_until=2", "faults=[{at: 4.0, kill: RF, restart_after: 1.0}]"};
   const std::string dds_dir = fresh_dir("fault_dds"), inp_dir = fresh_dir("fault_inproc");
   std::string log;
-  ASSERT_EQ(run(orchestrator_run("dds", dds_dir, test_domain(11), sets), &log), 0) << log;
-  ASSERT_EQ(run(orchestrator_run("inprocess", inp_dir, test_domain(11), sets), &log), 0) << log;
+  ASSERT_EQ(run(orchestrator_run("dds", dds_dir, test_domain(), sets), &log), 0) << log;
+  ASSERT_EQ(run(orchestrator_run("inprocess", inp_dir, test_domain(), sets), &log), 0) << log;
   expect_same_run(dds_dir, inp_dir, 9 * 60);
 
   const auto ev = events_without_wall(dds_dir);
@@ -120,8 +120,8 @@ TEST(Faults, KilledBodyReflexDoesNotStopTheRun) {
   const std::vector<std::string> sets{"duration=6", "hold_until=2", "faults=[{at: 3.0, kill: body_reflex}]"};
   const std::string dds_dir = fresh_dir("reflex_dds"), inp_dir = fresh_dir("reflex_inproc");
   std::string log;
-  ASSERT_EQ(run(orchestrator_run("dds", dds_dir, test_domain(12), sets), &log), 0) << log;
-  ASSERT_EQ(run(orchestrator_run("inprocess", inp_dir, test_domain(12), sets), &log), 0) << log;
+  ASSERT_EQ(run(orchestrator_run("dds", dds_dir, test_domain(), sets), &log), 0) << log;
+  ASSERT_EQ(run(orchestrator_run("inprocess", inp_dir, test_domain(), sets), &log), 0) << log;
   expect_same_run(dds_dir, inp_dir, 6 * 60);
   EXPECT_NE(slurp(dds_dir + "/events.csv").find("3.000000,reflex_lost,body_reflex"), std::string::npos);
   // From the tick after the kill no leg has reflex input.
@@ -140,7 +140,7 @@ TEST(Faults, TwentyRestartsLeaveNoGrowthInTheSurvivors) {
     faults += (k ? "," : "") + std::string("{at: ") + std::to_string(2.5 + 0.5 * k) + ", kill: RF, restart_after: 0.25}";
   faults += "]";
   const std::string dir = fresh_dir("restarts");
-  const Proc orch = start(orchestrator_run("dds", dir, test_domain(13), {"duration=13", "hold_until=1", faults}),
+  const Proc orch = start(orchestrator_run("dds", dir, test_domain(), {"duration=13", "hold_until=1", faults}),
                           ::testing::TempDir() + "/restarts.txt");
   const char* survivors[] = {"simulator", "body_reflex", "--leg RH", "--leg LF", "--leg LH"};
   std::map<std::string, Footprint> first, last;
@@ -213,7 +213,7 @@ TEST(Faults, FaultLegScenarioSeesTheLossAndTheRejoinAndCompletes) {
   const std::string dir = fresh_dir("fault_leg");
   std::string log;
   ASSERT_EQ(run({kBin + "/orchestrator", "run", kSrc + "/scenarios/fault_leg.yaml", "--out", dir, "--no-figures",
-                 "--domain", std::to_string(test_domain(14))},
+                 "--domain", std::to_string(test_domain())},
                 &log),
             0)
       << log;
@@ -302,7 +302,7 @@ bool domain_lock_free(int domain) {
 // reason, keeps every row recorded, and leaves no process, lock or shared-memory file behind (the processes talk
 // over UDP alone, and none of them maps one).
 TEST(Faults, KilledSimulatorEndsTheRunIncompleteKeepingItsRows) {
-  const int domain = test_domain(15);
+  const int domain = test_domain();
   const std::string dir = fresh_dir("sim_killed");
   const Proc orch = start(orchestrator_run("dds", dir, domain, {"duration=120", "hold_until=1"}),
                           ::testing::TempDir() + "/sim_killed.txt");
@@ -330,7 +330,7 @@ TEST(Faults, KilledSimulatorEndsTheRunIncompleteKeepingItsRows) {
 // within a bounded time (each asked the kernel to be told of its parent's death), and the next run on the same
 // machine and domain starts cleanly and completes.
 TEST(Faults, KilledOrchestratorTakesItsProcessesWithItAndTheNextRunIsClean) {
-  const int domain = test_domain(16);
+  const int domain = test_domain();
   const std::string dir = fresh_dir("orch_killed");
   const Proc orch = start(orchestrator_run("dds", dir, domain, {"duration=120", "hold_until=1"}),
                           ::testing::TempDir() + "/orch_killed.txt");
@@ -352,7 +352,7 @@ TEST(Faults, KilledOrchestratorTakesItsProcessesWithItAndTheNextRunIsClean) {
 // refuses its commands and records it; the leg's own controller goes on alone, so the run equals the
 // in-process run value for value.
 TEST(Faults, ASecondControllerOfALegIsRefusedAndRecorded) {
-  const int domain = test_domain(17);
+  const int domain = test_domain();
   const std::vector<std::string> sets{"duration=120", "hold_until=1"};
   const std::string dir = fresh_dir("dup_dds"), inp = fresh_dir("dup_inproc");
   const Proc orch = start(orchestrator_run("dds", dir, domain, sets), ::testing::TempDir() + "/dup_orch.txt");
@@ -387,7 +387,7 @@ TEST(Faults, AFullDiskEndsTheRunWithAClearErrorAndWholeRows) {
     const std::string small = fresh_dir(std::string("full_") + mode), kept = fresh_dir(std::string("kept_") + mode);
     fs::create_directories(small);
     fs::create_directories(kept);
-    const auto argv = orchestrator_run(mode, small + "/run", test_domain(18), {"duration=120", "hold_until=1"});
+    const auto argv = orchestrator_run(mode, small + "/run", test_domain(), {"duration=120", "hold_until=1"});
     std::string cmd;
     for (const auto& a : argv) cmd += "'" + a + "' ";
     // In the namespace: the small file system, the run on it, then what it left copied out before it goes.

@@ -29,7 +29,7 @@ TEST(SelfOrganisation, FlatExperimentOverSixSeedsDropsWithoutFallingEveryLegStep
   for (int seed = 1; seed <= 6; ++seed) {
     const std::string dir = fresh_dir("self_organisation_" + std::to_string(seed));
     std::string log;
-    ASSERT_EQ(run(orchestrator_run("inprocess", dir, test_domain(40),
+    ASSERT_EQ(run(orchestrator_run("inprocess", dir, test_domain(),
                                    {"seed=" + std::to_string(seed), "plant.noise.seed=" + std::to_string(seed)}),
                   &log),
               0)
@@ -64,8 +64,8 @@ TEST(SelfOrganisation, FlatExperimentOverSixSeedsDropsWithoutFallingEveryLegStep
 TEST(SelfOrganisation, TheMainJobOverDdsIsTheInProcessRunOfItsSeed) {
   const std::string dds = fresh_dir("main_job_dds"), inp = fresh_dir("main_job_inproc");
   std::string log;
-  ASSERT_EQ(run(orchestrator_run("dds", dds, test_domain(41), {}), &log), 0) << log;
-  ASSERT_EQ(run(orchestrator_run("inprocess", inp, test_domain(41), {}), &log), 0) << log;
+  ASSERT_EQ(run(orchestrator_run("dds", dds, test_domain(), {}), &log), 0) << log;
+  ASSERT_EQ(run(orchestrator_run("inprocess", inp, test_domain(), {}), &log), 0) << log;
   expect_reference_unless_lapsed(dds, rows_without_loop_us(inp + "/telemetry.csv"));
 }
 

@@ -143,4 +143,12 @@ class StatusPublisher {
 // The DDS domain: --domain if given, else $NEUROLOCO_DOMAIN, else 0.
 int default_domain();
 
+// A domain's ports are 7400 + 250 d and the few above it (RTPS's default port mapping: multicast discovery first,
+// then two unicast ports per participant). Those of a domain within the kernel's ephemeral port range can be taken
+// at random by another program's socket, and the run then discovers nothing (docs/distributed.md). Empty if the
+// domain's ports [7400 + 250 d, 7400 + 250 d + 250) are clear of [lo, hi]; else a warning that says so.
+std::string ephemeral_port_warning(int domain, int lo, int hi);
+// The same against this machine's range (/proc/sys/net/ipv4/ip_local_port_range); empty if it cannot be read.
+std::string ephemeral_port_warning(int domain);
+
 }  // namespace neuroloco::dds
