@@ -4,12 +4,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <unistd.h>
 
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
@@ -92,8 +94,44 @@ fdds::DataReaderQos reader_qos(Role role) {
   return q;
 }
 
+namespace {
+
+// Discovery events worth a line in a process's log: a peer dropped because its lease expired here (a killed peer,
+// or one that could not announce itself within the 2 s lease), and a peer that failed to authenticate. A peer
+// that leaves (deletes its participant) is not written: every run ends so.
+class DiscoveryLog : public fdds::DomainParticipantListener {
+ public:
+  explicit DiscoveryLog(std::string name) : name_(std::move(name)), start_(std::chrono::steady_clock::now()) {}
+
+  void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DROPPED_PARTICIPANT) return;
+    std::ostringstream guid;
+    guid << info.info.m_guid.guidPrefix;
+    std::fprintf(stderr, "%s: +%.3f s: DDS participant '%s' (%s) dropped: its lease expired here\n", name_.c_str(),
+                 seconds(), info.info.m_participantName.c_str(), guid.str().c_str());
+  }
+
+  void onParticipantAuthentication(fdds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+    std::ostringstream guid;
+    guid << info.guid.guidPrefix;
+    std::fprintf(stderr, "%s: +%.3f s: DDS participant %s failed to authenticate\n", name_.c_str(), seconds(),
+                 guid.str().c_str());
+  }
+
+ private:
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  std::string name_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
 Node::Node(const std::string& name, int domain, Transport transport, std::optional<std::string> security_dir)
-    : name_(name) {
+    : name_(name), listener_(std::make_unique<DiscoveryLog>(name)) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   factory->load_profiles();  // so that an XML default profile (FASTRTPS_DEFAULT_PROFILES_FILE) applies
   fdds::DomainParticipantQos pq;
@@ -143,7 +181,9 @@ Node::Node(const std::string& name, int domain, Transport transport, std::option
     secured_ = true;
     std::fprintf(stderr, "%s: DDS Security on (identity %s of %s)\n", name.c_str(), name.c_str(), sec_dir.c_str());
   }
-  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq);
+  // The listener takes no entity's status (the mask is empty): discovery callbacks reach it regardless.
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq, listener_.get(),
+                                             fdds::StatusMask::none());
   if (!participant_ && secured_)
     throw std::runtime_error(name + ": cannot create a secured DDS participant on domain " + std::to_string(domain) +
                              " (identity " + name + " of " + sec_dir + ": see Fast DDS's security error above)");

@@ -90,6 +90,9 @@ class Node {
  private:
   fdds::Topic* make_topic(const std::string& name, fdds::TypeSupport& type);
   std::string name_;
+  // Writes to this process's log (stderr) each participant whose lease expired here, and each that failed to
+  // authenticate: what a process stopped or lost unexpectedly saw of its peers.
+  std::unique_ptr<fdds::DomainParticipantListener> listener_;
   bool secured_ = false;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
