@@ -54,6 +54,8 @@ void LegCircuit::reset() {
   rejected_ = 0;
   running_steps_ = 0;
   ramp_steps_ = 0;
+  in_contact_ = holding_ = false;
+  knee_hold_ = -1.0;
 }
 
 // The lab's pre-processing neuron (sunzhon/dfrl, neuralpreprocessing.cpp: NP, setUp(20.0, 7.2, -6.0)): a logistic
@@ -145,7 +147,20 @@ LegOutput LegCircuit::step(const LegInput& in) {
 
   LegOutput out;
   out.mn = mn_.outputs();
-  out.q_cmd = map_to_joints(map_, out.mn, mn_.knee_cpg());
+  // touchdown_hold: from a touchdown (F rising through reset_force; contact ends when F falls below half of it)
+  // the knee's CPG part is kept at least at its value at the touchdown, until the CPG's next flexion passes it;
+  // a foot that lands on a step while its knee is still extending then does not finish the extension under the
+  // load, and a foot that bounces on the step's edge keeps the hold. Only touchdowns after the drop hold.
+  const double on = p_.reset_force / p_.grf_norm;
+  const bool touchdown = !in_contact_ && F > on;
+  if (touchdown) in_contact_ = true;
+  if (in_contact_ && F < 0.5 * on) in_contact_ = false;
+  if (holding_ && mn_.knee_cpg() > knee_hold_) holding_ = false;
+  if (touchdown && p_.touchdown_hold && in.phase == RunPhase::kRunning && !holding_) {
+    holding_ = true;
+    knee_hold_ = mn_.knee_cpg();
+  }
+  out.q_cmd = map_to_joints(map_, out.mn, mn_.knee_cpg(), holding_ ? knee_hold_ : -1.0);
   out.o1 = cpg_.o1();
   out.o2 = cpg_.o2();
   out.pcpg1 = pcpg_.out1();

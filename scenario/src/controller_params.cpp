@@ -49,7 +49,8 @@ const ParamTable<ControllerParams>& controller_param_table() {
           {"lab_force_lowpass", &P::lab_force_lowpass, 0.6, 0.01, 1.0, "1",
            "lab_code: low-pass weight on the new sample, y = w x + (1-w) y_prev (the lab's lowPass_filter(0.6))"},
           {"reset_force", &P::reset_force, 13.83, 0.0, 1000.0, "N",
-           "phase_reset: touchdown when the low-passed vertical force rises through this (0.2 mg/4 of 28.2 kg)"},
+           "phase_reset and touchdown_hold: touchdown when the low-passed vertical force rises through this (0.2 "
+           "mg/4 of 28.2 kg)"},
           {"reset_phase", &P::reset_phase, 1.5708, -3.1416, 3.1416, "rad",
            "phase_reset: the CPG phase atan2(-o2, o1) the touchdown sets, the activities (cos, -sin) of it: the "
            "lab's a1 = 1, a2 = 0 is 0, which in this robot's map is the lift-off; its touchdown is at about pi/2"},
@@ -79,6 +80,10 @@ const ParamTable<ControllerParams>& controller_param_table() {
            "imposed mode only: the robot stands while held (v = 0) and after the drop the VRN input rises linearly "
            "from 0 to v over this many ticks, so the gait starts from standing (0: v throughout, legs swinging in "
            "the air while held)"},
+          {"touchdown_hold", &P::touchdown_hold, 0, 0, 1, "bool",
+           "not in the paper: a foot that lands while its knee is still extending holds the knee's CPG part at its "
+           "value at the touchdown (F rising through reset_force) until the CPG's next flexion passes it, so an "
+           "early landing, on a step, does not push the trunk up; each leg from its own force"},
       },
       [](const P& p) {
         // Eq. 5 requires a slow learner that retains more and learns less than the fast one.

@@ -442,5 +442,70 @@ TEST(FeedbackVariants, TegotaeHoldsALoadedLegBeforeItsLiftOff) {
   }
 }
 
+// touchdown_hold (not in the paper): a foot that lands while the knee is extending keeps the knee's set point at
+// its value at the touchdown, through a bounce, until the CPG flexes the knee past it again; nothing else of the
+// leg changes, and a held leg, or one that has not landed, is the plain one, set point for set point.
+TEST(TouchdownHold, AnEarlyLandingKeepsTheKneeUntilTheCpgFlexesItAgain) {
+  ControllerParams p = kP;
+  p.touchdown_hold = true;
+  LegCircuit hold(p, kMap), plain(kP, kMap);
+  LegInput held = loaded(400, 400);
+  held.phase = RunPhase::kHeld;
+  for (int n = 0; n < 60; ++n) ASSERT_EQ(hold.step(held).q_cmd, plain.step(held).q_cmd) << "held, tick " << n;
+
+  LegInput in;
+  in.phase = RunPhase::kRunning;  // unloaded: F = 0
+  double lo = 1e9, hi = -1e9, prev = 0;
+  LegOutput a, b;
+  for (int n = 0; n < 300; ++n) {
+    a = hold.step(in), b = plain.step(in);
+    ASSERT_EQ(a.q_cmd, b.q_cmd) << "unloaded, tick " << n;
+    if (n >= 150) lo = std::min(lo, b.q_cmd[kKnee]), hi = std::max(hi, b.q_cmd[kKnee]);
+  }
+  ASSERT_GT(hi - lo, 0.2) << "the knee swings";
+  // On to a tick in the middle of the knee's extension (its set point falling, above the middle of its range).
+  for (int n = 0; n < 200; ++n) {
+    prev = b.q_cmd[kKnee];
+    a = hold.step(in), b = plain.step(in);
+    ASSERT_EQ(a.q_cmd, b.q_cmd);
+    if (b.q_cmd[kKnee] < prev - 1e-3 && b.q_cmd[kKnee] > 0.5 * (lo + hi)) break;
+  }
+  ASSERT_GT(b.q_cmd[kKnee], 0.5 * (lo + hi));
+
+  // The touchdown: (1 - grf_lowpass) 50 N / grf_norm = 0.22 is above reset_force / grf_norm = 0.10.
+  in.grf = in.force = 50;
+  a = hold.step(in), b = plain.step(in);
+  ASSERT_EQ(a.q_cmd, b.q_cmd) << "the touchdown's own tick";
+  const double touch = a.q_cmd[kKnee];
+  bool plain_went_below = false;
+  for (int n = 0; n < 8; ++n) {
+    a = hold.step(in), b = plain.step(in);
+    EXPECT_GE(a.q_cmd[kKnee], touch - 1e-12) << "held at the touchdown's value, tick " << n;
+    EXPECT_EQ(a.q_cmd[kHip1], b.q_cmd[kHip1]);
+    EXPECT_EQ(a.q_cmd[kHip2], b.q_cmd[kHip2]);
+    EXPECT_EQ(a.o1, b.o1) << "the circuit itself is unchanged";
+    plain_went_below = plain_went_below || b.q_cmd[kKnee] < touch - 0.01;
+  }
+  EXPECT_TRUE(plain_went_below) << "without the hold the knee goes on extending";
+
+  // A bounce on the step's edge, the force gone for three ticks and back: the hold keeps the first touchdown's value.
+  for (const double grf : {0.0, 0.0, 0.0, 50.0, 50.0, 50.0}) {
+    in.grf = in.force = grf;
+    a = hold.step(in), b = plain.step(in);
+    EXPECT_GE(a.q_cmd[kKnee], touch - 1e-12) << "a bounce, grf " << grf;
+  }
+  // The CPG's next flexion passes the held value: from then on the leg is the plain one again.
+  in.grf = in.force = 0;
+  int n = 0;
+  for (; n < 400; ++n) {
+    a = hold.step(in), b = plain.step(in);
+    if (b.q_cmd[kKnee] > touch) break;
+    EXPECT_GE(a.q_cmd[kKnee], touch - 1e-12) << "still held, tick " << n;
+  }
+  ASSERT_LT(n, 400) << "the knee flexes again";
+  EXPECT_EQ(a.q_cmd, b.q_cmd);
+  for (n = 0; n < 60; ++n) ASSERT_EQ(hold.step(in).q_cmd, plain.step(in).q_cmd) << "after the hold, tick " << n;
+}
+
 }  // namespace
 }  // namespace neuroloco

@@ -35,6 +35,8 @@ class MotorNeurons {
 // reflex_below_floor the floor flattens the CPG's part of the knee neuron's output (`knee_cpg`) and the reflex's
 // part (mn_knee - knee_cpg) comes on top, so that a reflex can extend a leg in stance too:
 // knee = offset + gain (max(knee_cpg, floor) + mn_knee - knee_cpg).
-std::array<double, 3> map_to_joints(const JointMap& m, const std::array<double, 3>& mn, double knee_cpg);
+// knee_min, if given, is a further floor on the knee neuron's CPG part (controller.touchdown_hold's held value).
+std::array<double, 3> map_to_joints(const JointMap& m, const std::array<double, 3>& mn, double knee_cpg,
+                                    double knee_min = -1.0);
 
 }  // namespace neuroloco
