@@ -13,6 +13,7 @@
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include "common/impaired_transport.hpp"
@@ -180,6 +181,27 @@ Node::Node(const std::string& name, int domain, Transport transport, std::option
     apply_security(pq, sec_dir, name);
     secured_ = true;
     std::fprintf(stderr, "%s: DDS Security on (identity %s of %s)\n", name.c_str(), name.c_str(), sec_dir.c_str());
+    // One host: discovery through one socket. Fast DDS 2.9.1 matches a newly discovered participant's handshake
+    // endpoints through shared, unlocked proxies, and participants discovered at once on its multicast and
+    // unicast metatraffic threads can then never authenticate. On the loopback's unicast alone they are discovered
+    // one at a time: secured start-ups under load failed 12 times in 16 runs the default way, 0 in 24 so.
+    if (const char* d = std::getenv(kDiscoveryVariable); d && std::string(d) == "loopback") {
+      auto& b = pq.wire_protocol().builtin;
+      const auto& port = pq.wire_protocol().port;
+      eprosima::fastrtps::rtps::Locator_t local;
+      local.kind = LOCATOR_KIND_UDPv4;
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(local, 127, 0, 0, 1);
+      b.metatrafficMulticastLocatorList.clear();
+      b.metatrafficUnicastLocatorList.clear();
+      b.metatrafficUnicastLocatorList.push_back(local);  // port 0: the participant id's own, from the mapping
+      b.initialPeersList.clear();
+      for (int id = 0; id < kLoopbackDiscoveryPeers; ++id) {
+        eprosima::fastrtps::rtps::Locator_t peer = local;
+        peer.port = port.portBase + port.domainIDGain * static_cast<std::uint32_t>(domain) + port.offsetd1 +
+                    port.participantIDGain * static_cast<std::uint32_t>(id);
+        b.initialPeersList.push_back(peer);
+      }
+    }
   }
   // The listener takes no entity's status (the mask is empty): discovery callbacks reach it regardless.
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq, listener_.get(),

@@ -160,7 +160,15 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   std::map<std::string, int> starts;
   // DDS Security: each process takes its own identity from the run's certificate folder (none: not secured, even
   // if the orchestrator's own environment names a folder).
-  const std::vector<std::string> env{std::string(dds::kSecurityDirVariable) + "=" + o.security_dir};
+  // Secured, the processes this orchestrator starts (and its own participant) discover one another over the
+  // loopback alone (common/security.hpp); attached, they run elsewhere, and discovery stays the default.
+  const bool loopback = !o.attach && !o.security_dir.empty();
+  std::vector<std::string> env{std::string(dds::kSecurityDirVariable) + "=" + o.security_dir,
+                               std::string(dds::kDiscoveryVariable) + "=" + (loopback ? "loopback" : "")};
+  if (loopback)
+    ::setenv(dds::kDiscoveryVariable, "loopback", 1);
+  else
+    ::unsetenv(dds::kDiscoveryVariable);
   if (!o.security_dir.empty() && o.make_certs) {
     try {
       make_certificates(o.security_dir, (logs / "make_certs.log").string());
@@ -179,7 +187,8 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
       out.failure = "impair = '" + s.run.impair + "': " + e.what();
       return out;
     }
-    impaired_env = {"NEUROLOCO_TRANSPORT=impaired", "NEUROLOCO_IMPAIR=" + s.run.impair, env.back()};
+    impaired_env = env;
+    impaired_env.insert(impaired_env.end(), {"NEUROLOCO_TRANSPORT=impaired", "NEUROLOCO_IMPAIR=" + s.run.impair});
   }
   auto start = [&](const std::string& name) {
     const int k = ++starts[name];
