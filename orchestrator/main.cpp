@@ -114,13 +114,16 @@ int run_command(const RunOptions& o) {
   // given their certificates by whoever started them, and the orchestrator uses the folder it is given.
   std::string security_dir;
   bool make_certs = false;
-  // A process restarted into a running secured run stalled it in Fast DDS 2.9.1 (measured: the 20-restart run
-  // stopped after the 11th rejoin, no telemetry for 30 s; docs/security.md): a scenario that restarts a process
-  // runs unsecured, and says so.
+  // A process restarted into a running secured run stalled it in Fast DDS 2.9.1 when its participants discovered
+  // by multicast (the 20-restart run stopped after the 11th rejoin, no telemetry for 30 s; docs/security.md).
+  // The processes this orchestrator starts discover over the loopback alone and survive it (6 of 6 such runs, 20
+  // rejoins each); attached ones discover by multicast, so an attached scenario that restarts a process runs
+  // unsecured, and says so.
   const bool restarts = std::any_of(s.faults.begin(), s.faults.end(), [](const Fault& f) { return f.restarts(); });
-  if (o.mode == "dds" && s.security.enabled && restarts) {
-    std::cerr << "orchestrator: this scenario restarts a process, which DDS Security in Fast DDS 2.9.1 does not "
-                 "survive (docs/security.md): the run is not secured (recorded as security.enabled: false)\n";
+  if (o.mode == "dds" && s.security.enabled && restarts && o.attach) {
+    std::cerr << "orchestrator: this attached scenario restarts a process, which DDS Security in Fast DDS 2.9.1 does "
+                 "not survive with discovery by multicast (docs/security.md): the run is not secured (recorded as "
+                 "security.enabled: false)\n";
     s.security.enabled = false;
   }
   if (o.mode == "dds" && s.security.enabled) {
