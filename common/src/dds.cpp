@@ -7,11 +7,14 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <arpa/inet.h>
+#include <netdb.h>
 #include <unistd.h>
 
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/status/LivelinessChangedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/rtps/common/PortParameters.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -106,22 +109,23 @@ class DiscoveryLog : public fdds::DomainParticipantListener {
 
   void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     if (info.status != eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DROPPED_PARTICIPANT) return;
-    std::ostringstream guid;
-    guid << info.info.m_guid.guidPrefix;
     std::fprintf(stderr, "%s: +%.3f s: DDS participant '%s' (%s) dropped: its lease expired here\n", name_.c_str(),
-                 seconds(), info.info.m_participantName.c_str(), guid.str().c_str());
+                 seconds(), info.info.m_participantName.c_str(), prefix(info.info.m_guid).c_str());
   }
 
   void onParticipantAuthentication(fdds::DomainParticipant*,
                                    eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
     if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
-    std::ostringstream guid;
-    guid << info.guid.guidPrefix;
     std::fprintf(stderr, "%s: +%.3f s: DDS participant %s failed to authenticate\n", name_.c_str(), seconds(),
-                 guid.str().c_str());
+                 prefix(info.guid).c_str());
   }
 
  private:
+  static std::string prefix(const eprosima::fastrtps::rtps::GUID_t& guid) {
+    std::ostringstream s;
+    s << guid.guidPrefix;
+    return s.str();
+  }
   double seconds() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
@@ -129,9 +133,115 @@ class DiscoveryLog : public fdds::DomainParticipantListener {
   std::chrono::steady_clock::time_point start_;
 };
 
+// Unicast-only discovery (Discovery::kLoopback, kPeers): no multicast metatraffic, the unicast discovery socket
+// on `local` (its port the participant id's own, from the port mapping), and the initial peers given.
+void unicast_discovery(fdds::DomainParticipantQos& pq, const eprosima::fastrtps::rtps::Locator_t& local,
+                       const std::vector<eprosima::fastrtps::rtps::Locator_t>& peers) {
+  auto& b = pq.wire_protocol().builtin;
+  b.metatrafficMulticastLocatorList.clear();
+  b.metatrafficUnicastLocatorList.clear();
+  b.metatrafficUnicastLocatorList.push_back(local);  // port 0: filled in from the mapping
+  b.initialPeersList.clear();
+  for (const auto& p : peers) b.initialPeersList.push_back(p);
+}
+
+eprosima::fastrtps::rtps::Locator_t udpv4_locator(const std::string& address, std::uint32_t port) {
+  eprosima::fastrtps::rtps::Locator_t l;
+  l.kind = LOCATOR_KIND_UDPv4;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(l, address);
+  l.port = port;
+  return l;
+}
+
+// The IPv4 addresses of a host name (or an address), none if it cannot be resolved now.
+std::vector<std::string> ipv4_addresses(const std::string& host) {
+  addrinfo hints{};
+  hints.ai_family = AF_INET;
+  hints.ai_socktype = SOCK_DGRAM;
+  addrinfo* res = nullptr;
+  std::vector<std::string> out;
+  if (getaddrinfo(host.c_str(), nullptr, &hints, &res) != 0) return out;
+  for (addrinfo* a = res; a; a = a->ai_next) {
+    char buf[INET_ADDRSTRLEN];
+    const auto* in = reinterpret_cast<const sockaddr_in*>(a->ai_addr);
+    if (inet_ntop(AF_INET, &in->sin_addr, buf, sizeof buf) &&
+        std::find(out.begin(), out.end(), buf) == out.end())
+      out.emplace_back(buf);
+  }
+  freeaddrinfo(res);
+  return out;
+}
+
+void apply_discovery(fdds::DomainParticipantQos& pq, int domain, const Discovery& d, const std::string& name) {
+  if (d.kind == Discovery::Kind::kLoopback) {
+    const auto& port = pq.wire_protocol().port;
+    std::vector<eprosima::fastrtps::rtps::Locator_t> peers;
+    for (int id = 0; id < kLoopbackDiscoveryPeers; ++id)
+      peers.push_back(udpv4_locator("127.0.0.1", port.getUnicastPort(static_cast<std::uint32_t>(domain),
+                                                                     static_cast<std::uint32_t>(id))));
+    unicast_discovery(pq, udpv4_locator("127.0.0.1", 0), peers);
+  } else if (d.kind == Discovery::Kind::kPeers) {
+    // Port 0: Fast DDS announces to the discovery ports of participant ids 0-3 of each address (its UDPv4
+    // transport's maxInitialPeersRange); the unicast socket listens on every interface.
+    std::vector<eprosima::fastrtps::rtps::Locator_t> peers;
+    std::string found, missing;
+    for (const auto& host : d.hosts) {
+      const auto addresses = ipv4_addresses(host);
+      for (const auto& a : addresses) peers.push_back(udpv4_locator(a, 0));
+      std::string& list = addresses.empty() ? missing : found;
+      list += (list.empty() ? "" : " ") + host;
+    }
+    unicast_discovery(pq, udpv4_locator("0.0.0.0", 0), peers);
+    std::fprintf(stderr, "%s: discovery by unicast to %s%s%s\n", name.c_str(), found.empty() ? "nobody yet" : found.c_str(),
+                 missing.empty() ? "" : "; not yet resolvable (they will find this participant): ", missing.c_str());
+  }
+}
+
 }  // namespace
 
-Node::Node(const std::string& name, int domain, Transport transport, std::optional<std::string> security_dir)
+Discovery parse_discovery(const std::string& value) {
+  Discovery d;
+  if (value.empty()) return d;
+  if (value == "loopback") {
+    d.kind = Discovery::Kind::kLoopback;
+    return d;
+  }
+  const std::string peers = "peers:";
+  if (value.compare(0, peers.size(), peers) == 0) {
+    d.kind = Discovery::Kind::kPeers;
+    std::stringstream list(value.substr(peers.size()));
+    for (std::string host; std::getline(list, host, ',');)
+      if (!host.empty()) d.hosts.push_back(host);
+    if (!d.hosts.empty()) return d;
+  }
+  throw std::invalid_argument("'" + value + "' is not a discovery: empty (Fast DDS's default), loopback, or "
+                              "peers:HOST,HOST,... (host names or IPv4 addresses)");
+}
+
+std::string to_string(const Discovery& d) {
+  switch (d.kind) {
+    case Discovery::Kind::kLoopback: return "loopback";
+    case Discovery::Kind::kPeers: {
+      std::string s = "peers:";
+      for (std::size_t i = 0; i < d.hosts.size(); ++i) s += (i ? "," : "") + d.hosts[i];
+      return s;
+    }
+    case Discovery::Kind::kDefault: break;
+  }
+  return "";
+}
+
+Discovery discovery_from_env() {
+  const char* env = std::getenv(kDiscoveryVariable);
+  try {
+    return parse_discovery(env ? env : "");
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string(kDiscoveryVariable) + ": " + e.what());
+  }
+}
+
+Node::Node(const std::string& name, int domain, Transport transport, std::optional<std::string> security_dir,
+           std::optional<Discovery> discovery)
     : name_(name), listener_(std::make_unique<DiscoveryLog>(name)) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   factory->load_profiles();  // so that an XML default profile (FASTRTPS_DEFAULT_PROFILES_FILE) applies
@@ -181,28 +291,8 @@ Node::Node(const std::string& name, int domain, Transport transport, std::option
     apply_security(pq, sec_dir, name);
     secured_ = true;
     std::fprintf(stderr, "%s: DDS Security on (identity %s of %s)\n", name.c_str(), name.c_str(), sec_dir.c_str());
-    // One host: discovery through one socket. Fast DDS 2.9.1 matches a newly discovered participant's handshake
-    // endpoints through shared, unlocked proxies, and participants discovered at once on its multicast and
-    // unicast metatraffic threads can then never authenticate. On the loopback's unicast alone they are discovered
-    // one at a time: secured start-ups under load failed 12 times in 16 runs the default way, 0 in 24 so.
-    if (const char* d = std::getenv(kDiscoveryVariable); d && std::string(d) == "loopback") {
-      auto& b = pq.wire_protocol().builtin;
-      const auto& port = pq.wire_protocol().port;
-      eprosima::fastrtps::rtps::Locator_t local;
-      local.kind = LOCATOR_KIND_UDPv4;
-      eprosima::fastrtps::rtps::IPLocator::setIPv4(local, 127, 0, 0, 1);
-      b.metatrafficMulticastLocatorList.clear();
-      b.metatrafficUnicastLocatorList.clear();
-      b.metatrafficUnicastLocatorList.push_back(local);  // port 0: the participant id's own, from the mapping
-      b.initialPeersList.clear();
-      for (int id = 0; id < kLoopbackDiscoveryPeers; ++id) {
-        eprosima::fastrtps::rtps::Locator_t peer = local;
-        peer.port = port.portBase + port.domainIDGain * static_cast<std::uint32_t>(domain) + port.offsetd1 +
-                    port.participantIDGain * static_cast<std::uint32_t>(id);
-        b.initialPeersList.push_back(peer);
-      }
-    }
   }
+  apply_discovery(pq, domain, discovery ? *discovery : discovery_from_env(), name);
   // The listener takes no entity's status (the mask is empty): discovery callbacks reach it regardless.
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq, listener_.get(),
                                              fdds::StatusMask::none());
@@ -314,7 +404,11 @@ int default_domain() {
 }
 
 std::string ephemeral_port_warning(int domain, int lo, int hi) {
-  const int first = 7400 + 250 * domain, last = first + 249;
+  // RTPS's default mapping, 7400 + 250 d (not getMulticastPort(), which exits the process past domain 232).
+  const eprosima::fastrtps::rtps::PortParameters mapping;
+  const int first = static_cast<int>(mapping.portBase + mapping.domainIDGain * static_cast<std::uint32_t>(domain) +
+                                     mapping.offsetd0);
+  const int last = first + static_cast<int>(mapping.domainIDGain) - 1;
   if (last < lo || first > hi) return "";
   return "DDS domain " + std::to_string(domain) + " uses ports " + std::to_string(first) + "-" + std::to_string(last) +
          ", within this machine's ephemeral port range " + std::to_string(lo) + "-" + std::to_string(hi) +

@@ -85,8 +85,8 @@ struct Recorder {
   dds::fdds::DataReader* events;
   dds::fdds::WaitSet ws;
 
-  Recorder(int domain, const std::string& security_dir)
-      : node("orchestrator", domain, dds::Transport::kDefault, security_dir),
+  Recorder(int domain, const std::string& security_dir, const std::optional<dds::Discovery>& discovery)
+      : node("orchestrator", domain, dds::Transport::kDefault, security_dir, discovery),
         control(node.writer(node.topic<msg::RunControlPubSubType>(dds::kControlTopic), dds::Role::kControl)),
         status(node.reader(node.topic<msg::ProcessStatusPubSubType>(dds::kStatusTopic), dds::Role::kControl)),
         telemetry(node.reader(node.topic<msg::TelemetryRowPubSubType>(dds::kTelemetryTopic), dds::Role::kRecord)),
@@ -161,14 +161,16 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   // DDS Security: each process takes its own identity from the run's certificate folder (none: not secured, even
   // if the orchestrator's own environment names a folder).
   // Secured, the processes this orchestrator starts (and its own participant) discover one another over the
-  // loopback alone (common/security.hpp); attached, they run elsewhere, and discovery stays the default.
-  const bool loopback = !o.attach && !o.security_dir.empty();
+  // loopback alone (common/dds.hpp, Discovery); unsecured, by Fast DDS's default. Attached, they run elsewhere and
+  // were given their discovery by whoever started them ($NEUROLOCO_DISCOVERY, docker/compose.yaml): the recorder
+  // takes it from its own environment.
+  std::optional<dds::Discovery> discovery;
+  if (!o.attach) {
+    discovery.emplace();
+    if (!o.security_dir.empty()) discovery->kind = dds::Discovery::Kind::kLoopback;
+  }
   std::vector<std::string> env{std::string(dds::kSecurityDirVariable) + "=" + o.security_dir,
-                               std::string(dds::kDiscoveryVariable) + "=" + (loopback ? "loopback" : "")};
-  if (loopback)
-    ::setenv(dds::kDiscoveryVariable, "loopback", 1);
-  else
-    ::unsetenv(dds::kDiscoveryVariable);
+                               std::string(dds::kDiscoveryVariable) + "=" + (discovery ? dds::to_string(*discovery) : "")};
   if (!o.security_dir.empty() && o.make_certs) {
     try {
       make_certificates(o.security_dir, (logs / "make_certs.log").string());
@@ -220,7 +222,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   // first at the end, before the processes leave (dds::linger_until_unmatched).
   std::optional<Recorder> recorder;
   try {
-    recorder.emplace(o.domain, o.security_dir);
+    recorder.emplace(o.domain, o.security_dir, discovery);
   } catch (const std::exception& e) {
     return fail(e.what());
   }
@@ -303,7 +305,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
       children.clear();
       try {
         for (const auto& name : process_names()) start(name);
-        recorder.emplace(o.domain, o.security_dir);
+        recorder.emplace(o.domain, o.security_dir, discovery);
       } catch (const std::exception& e) {
         return fail(e.what());
       }

@@ -531,3 +531,57 @@ TEST(DdsDomain, PortsWithinTheEphemeralRangeAreNamed) {
 }
 
 }  // namespace
+
+namespace {
+
+using neuroloco::dds::Discovery;
+
+TEST(DdsDiscovery, ValuesReadBackAndBadOnesAreNamed) {
+  using neuroloco::dds::parse_discovery;
+  EXPECT_EQ(parse_discovery("").kind, Discovery::Kind::kDefault);
+  EXPECT_EQ(parse_discovery("loopback").kind, Discovery::Kind::kLoopback);
+  const Discovery d = parse_discovery("peers:simulator,,leg_rf,10.0.0.7");
+  EXPECT_EQ(d.kind, Discovery::Kind::kPeers);
+  EXPECT_EQ(d.hosts, (std::vector<std::string>{"simulator", "leg_rf", "10.0.0.7"}));
+  for (const char* v : {"", "loopback", "peers:simulator,leg_rf,10.0.0.7"})
+    EXPECT_EQ(neuroloco::dds::to_string(parse_discovery(v)), v);
+  for (const char* bad : {"multicast", "peers:", "peers:,", "Loopback", "peers"}) {
+    try {
+      parse_discovery(bad);
+      ADD_FAILURE() << "'" << bad << "' was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("peers:HOST"), std::string::npos) << e.what();
+    }
+  }
+  setenv(neuroloco::dds::kDiscoveryVariable, "multicast", 1);
+  EXPECT_THROW(neuroloco::dds::discovery_from_env(), std::runtime_error);
+  unsetenv(neuroloco::dds::kDiscoveryVariable);
+  EXPECT_EQ(neuroloco::dds::discovery_from_env().kind, Discovery::Kind::kDefault);
+}
+
+// Two participants that discover by unicast alone, to the hosts named (a name that does not resolve is left out),
+// find each other and match; neither has a multicast discovery locator.
+TEST(DdsDiscovery, PeersByUnicastAloneFindEachOther) {
+  using namespace std::chrono_literals;
+  const Discovery a_peers = neuroloco::dds::parse_discovery("peers:no-such-host.invalid,127.0.0.1");
+  const Discovery b_peers = neuroloco::dds::parse_discovery("peers:localhost");
+  neuroloco::dds::Node a("discovery_a", kDomain, neuroloco::dds::Transport::kUdp, "", a_peers);
+  neuroloco::dds::Node b("discovery_b", kDomain, neuroloco::dds::Transport::kUdp, "", b_peers);
+  for (const auto* n : {&a, &b}) {
+    const auto q = n->participant()->get_qos();
+    EXPECT_TRUE(q.wire_protocol().builtin.metatrafficMulticastLocatorList.empty()) << n->name();
+    EXPECT_FALSE(q.wire_protocol().builtin.initialPeersList.empty()) << n->name();
+  }
+  const std::string topic = "test/discovery_peers/" + std::to_string(getpid());
+  auto* w = a.writer(a.topic<neuroloco::msg::LegSensorPubSubType>(topic), neuroloco::dds::Role::kTick);
+  auto* r = b.reader(b.topic<neuroloco::msg::LegSensorPubSubType>(topic), neuroloco::dds::Role::kTick);
+  // An upper bound only a real failure reaches: discovery is one announcement away.
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while ((neuroloco::dds::matched_readers(w) < 1 || neuroloco::dds::matched_writers(r) < 1) &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(10ms);
+  EXPECT_EQ(neuroloco::dds::matched_readers(w), 1);
+  EXPECT_EQ(neuroloco::dds::matched_writers(r), 1);
+}
+
+}  // namespace

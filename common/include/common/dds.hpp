@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -60,14 +61,43 @@ fdds::DataReaderQos reader_qos(Role role);
 // common/impaired_transport.hpp). A bad value of either is a std::runtime_error naming the variable.
 enum class Transport { kDefault, kShm, kUdp };
 
+// How a participant finds its peers (docs/distributed.md, "Discovery"):
+//   kDefault   Fast DDS's own: SIMPLE discovery by multicast and unicast (or the Discovery Server that
+//              ROS_DISCOVERY_SERVER names, as in docker/stack.yaml);
+//   kLoopback  one host: the loopback's unicast alone, announced to the discovery ports of participant ids 0-31
+//              of 127.0.0.1;
+//   kPeers     several hosts: unicast alone, announced to the hosts named (by name or address, resolved when the
+//              participant is made; a name not yet resolvable is left out, since that peer, made later, finds
+//              this one), at the discovery ports of their participant ids 0-3.
+// Both unicast-only kinds have no multicast metatraffic socket, so a participant is discovered on one receive
+// thread: with DDS Security, Fast DDS 2.9.1 then matches every handshake (docs/security.md, "Limits").
+struct Discovery {
+  enum class Kind { kDefault, kLoopback, kPeers };
+  Kind kind = Kind::kDefault;
+  std::vector<std::string> hosts;  // kPeers
+};
+// The environment variable that chooses a participant's discovery: unset or empty (kDefault), "loopback", or
+// "peers:HOST,HOST,..." (docker/compose.yaml names the services).
+inline const char* kDiscoveryVariable = "NEUROLOCO_DISCOVERY";
+// Reads a value of $NEUROLOCO_DISCOVERY; anything else is a std::invalid_argument saying what is allowed.
+Discovery parse_discovery(const std::string& value);
+// The value that parse_discovery reads back as `d`.
+std::string to_string(const Discovery& d);
+// $NEUROLOCO_DISCOVERY read by parse_discovery; a bad value is a std::runtime_error naming the variable.
+Discovery discovery_from_env();
+// Participant ids whose loopback discovery ports a kLoopback participant announces itself to (7 processes, their
+// restarts and a test's own participants stay well below it).
+constexpr int kLoopbackDiscoveryPeers = 32;
+
 // One DDS participant with one publisher and one subscriber; deletes every entity it made when destroyed.
 // Secured (common/security.hpp) with the identity `name` of the certificate folder `security_dir`: by default the
 // folder $NEUROLOCO_SECURITY_DIR names (unset or empty: not secured); "" is never secured. A missing or unreadable
-// file of the identity is a std::runtime_error naming it.
+// file of the identity is a std::runtime_error naming it. Discovery is `discovery`, by default what
+// $NEUROLOCO_DISCOVERY says.
 class Node {
  public:
   Node(const std::string& name, int domain, Transport transport = Transport::kDefault,
-       std::optional<std::string> security_dir = std::nullopt);
+       std::optional<std::string> security_dir = std::nullopt, std::optional<Discovery> discovery = std::nullopt);
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
@@ -146,10 +176,11 @@ class StatusPublisher {
 // The DDS domain: --domain if given, else $NEUROLOCO_DOMAIN, else 0.
 int default_domain();
 
-// A domain's ports are 7400 + 250 d and the few above it (RTPS's default port mapping: multicast discovery first,
-// then two unicast ports per participant). Those of a domain within the kernel's ephemeral port range can be taken
-// at random by another program's socket, and the run then discovers nothing (docs/distributed.md). Empty if the
-// domain's ports [7400 + 250 d, 7400 + 250 d + 250) are clear of [lo, hi]; else a warning that says so.
+// A domain's ports are 7400 + 250 d and the few above it (RTPS's default port mapping, Fast DDS's PortParameters:
+// multicast discovery first, then two unicast ports per participant). Those of a domain within the kernel's
+// ephemeral port range can be taken at random by another program's socket, and the run then discovers nothing
+// (docs/distributed.md). Empty if the domain's ports [7400 + 250 d, 7400 + 250 d + 250) are clear of [lo, hi];
+// else a warning that says so.
 std::string ephemeral_port_warning(int domain, int lo, int hi);
 // The same against this machine's range (/proc/sys/net/ipv4/ip_local_port_range); empty if it cannot be read.
 std::string ephemeral_port_warning(int domain);

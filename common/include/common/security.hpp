@@ -18,14 +18,6 @@ inline const char* kSecurityDirVariable = "NEUROLOCO_SECURITY_DIR";
 // The folder $NEUROLOCO_SECURITY_DIR names, or "" when it is unset or empty.
 std::string security_dir_from_env();
 
-// Set to "loopback" by the orchestrator for a secured run whose processes it starts itself, all on this host: the
-// participants then discover one another over the loopback's unicast alone (docs/security.md, "Limits"). Unset,
-// or anything else, discovery is Fast DDS's default (multicast, then unicast).
-inline const char* kDiscoveryVariable = "NEUROLOCO_DISCOVERY";
-// Participant ids whose loopback discovery ports a participant announces itself to (7 processes, their
-// restarts and a test's own participants stay well below it).
-constexpr int kLoopbackDiscoveryPeers = 32;
-
 // The files of one identity in a certificate folder.
 struct SecurityFiles {
   std::string identity_ca, certificate, private_key;  // authentication
