@@ -44,13 +44,16 @@ class LegProcess {
       const auto now = std::chrono::steady_clock::now();
       // Ready once matched with the simulator and once the body reflex's writer is alive as this leg sees it (in
       // lockstep a leg waits for the reflex only while it is alive: a leg that had not seen it yet would go on
-      // without it, and the run would not be deterministic), or 1 s after matching when the reflex is not there.
-      // Until then the leg is not alive for the simulator (no assertion, no command): a restarted leg rejoins
-      // only once it can answer as the others do.
+      // without it, and the run would not be deterministic). Before a run, nothing less will do: a secured
+      // start-up in Fast DDS 2.9.1 sometimes leaves the reflex's pair matched on the body reflex's side only
+      // (2 of 11 secured runs under load went without one leg's reflex, each tick), and the orchestrator's retry
+      // of a start-up that is not ready mends that. A leg that joins a running run (a restart) waits 1 s after
+      // matching for a reflex that may be dead. Until ready the leg is not alive for the simulator (no assertion,
+      // no command): a restarted leg rejoins only once it can answer as the others do.
       const bool matched = dds::matched_writers(sensor_) > 0 && dds::matched_readers(command_) > 0;
       if (!matched) matched_since_.reset();
       if (matched && !matched_since_) matched_since_ = now;
-      if (!ready_ && matched && (dds::alive_writers(reflex_) > 0 || now - *matched_since_ > 1s)) {
+      if (!ready_ && matched && (dds::alive_writers(reflex_) > 0 || (run_ != 0 && now - *matched_since_ > 1s))) {
         ready_ = true;
         if (run_ == 0) publish_status(msg::STATUS_READY, "");
       }
