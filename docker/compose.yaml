@@ -25,7 +25,9 @@
 #                     docker/compose_run.sh makes with scripts/make_certs.sh), mounted read-only at /certs in every
 #                     container; each process takes its own identity from it (docs/security.md)
 #   NEUROLOCO_CONTAINER_SECURITY_DIR  the folder the processes are given (default /certs); empty: not secured
-#                     (docker/compose_run.sh empties it unless --set security.enabled=true)
+#                     (docker/compose_run.sh empties it with --set security.enabled=false)
+#   NEUROLOCO_CONTAINER_DISCOVERY  how the processes discover one another (default: unicast to the services by
+#                     name, peers:simulator,...,orchestrator; empty: Fast DDS's multicast discovery)
 # Works with docker-compose 1.29 (the unversioned Compose Specification) and with `docker compose` v2.
 
 x-process: &process
@@ -35,8 +37,12 @@ x-process: &process
   stop_grace_period: 5s           # SIGTERM is a clean exit within 2 s; SIGKILL after 5 s
   environment: &environment
     NEUROLOCO_DOMAIN: ${NEUROLOCO_DOMAIN:-0}
-    # UDPv4 only (no shared memory between containers), multicast discovery: see the file.
+    # UDPv4 only (no shared memory between containers): see the file.
     FASTRTPS_DEFAULT_PROFILES_FILE: /src/docker/fastdds_profile.xml
+    # Discovery by unicast alone, to the other services by name (common/include/common/dds.hpp, Discovery): no
+    # multicast, which with DDS Security in Fast DDS 2.9.1 left some participants never authenticated
+    # (docs/security.md, "Limits"). Empty: Fast DDS's default SIMPLE discovery by multicast.
+    NEUROLOCO_DISCOVERY: ${NEUROLOCO_CONTAINER_DISCOVERY-peers:simulator,body_reflex,leg_rf,leg_rh,leg_lf,leg_lh,orchestrator}
     # DDS Security: every process is secured with the identity of its name from the read-only certificate folder.
     NEUROLOCO_SECURITY_DIR: ${NEUROLOCO_CONTAINER_SECURITY_DIR-/certs}
   volumes:
