@@ -530,6 +530,26 @@ TEST(DdsDomain, PortsWithinTheEphemeralRangeAreNamed) {
   EXPECT_EQ(ephemeral_port_warning(150, 1024, 4999), "") << "a machine whose range is elsewhere";
 }
 
+TEST(DdsDomain, TheEnvironmentsDomainIsReadOrRefusedByName) {
+  using neuroloco::dds::default_domain;
+  unsetenv("NEUROLOCO_DOMAIN");
+  EXPECT_EQ(default_domain(), 0);
+  setenv("NEUROLOCO_DOMAIN", "42", 1);
+  EXPECT_EQ(default_domain(), 42);
+  for (const char* bad : {"999", "-1", "abc", "4x"}) {
+    setenv("NEUROLOCO_DOMAIN", bad, 1);
+    try {
+      default_domain();
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("NEUROLOCO_DOMAIN='") + bad + "' is not a DDS domain id (0-232)"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  unsetenv("NEUROLOCO_DOMAIN");
+}
+
 }  // namespace
 
 namespace {
