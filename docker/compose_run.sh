@@ -12,7 +12,7 @@
 # each container's log (and logs/exit_codes.txt: how each ended) into the run directory's logs/, and takes the project down (COMPOSE_PROJECT_NAME chooses the project's name).
 # DDS Security (docs/security.md): the certificates are made with scripts/make_certs.sh into build/security
 # (NEUROLOCO_CERTS chooses another folder), the same script as a native run's, and mounted read-only into every
-# container, each process taking its own identity, with --set security.enabled=true (off by default).
+# container, each process taking its own identity (on by default; --set security.enabled=false runs unsecured).
 # SCENARIO is a path relative to the repository (default scenarios/flat.yaml); the run directory is
 # runs/NAME (default <scenario>-compose-<UTC time>; NEUROLOCO_RUNS moves the runs folder). Exits with the
 # orchestrator's status.
@@ -25,7 +25,7 @@ parse_run_args compose_run.sh "$@"
 t0=$(now_s)
 say() { echo "compose_run.sh [+$(elapsed_since "$t0") s]: $*"; }
 
-resolve_run_options
+resolve_run_options compose
 
 [ "$build" -eq 0 ] || build_image
 

@@ -128,8 +128,9 @@ impair_of() {
 
 # What a run in containers needs besides the orchestrator's options, from the scenario and --set: the impaired
 # links (impair, NEUROLOCO_LINK_TRANSPORT and NEUROLOCO_IMPAIR), whether docker/fault.sh follows the run (fault),
-# and DDS Security (secured, NEUROLOCO_CERTS, NEUROLOCO_CONTAINER_SECURITY_DIR).
-resolve_run_options() {
+# and DDS Security (secured, NEUROLOCO_CERTS, NEUROLOCO_CONTAINER_SECURITY_DIR). The argument is the kind of run:
+# compose (secured by default) or swarm (never secured: see below).
+resolve_run_options() {  # compose or swarm
   local a
   impair=$(impair_of "$repo_dir/$scenario")
   for a in "${orch_args[@]:-}"; do
@@ -145,12 +146,18 @@ resolve_run_options() {
     if has_faults "$repo_dir/$scenario" || printf '%s\n' "${orch_args[@]:-}" | grep -q '^faults='; then fault=yes; else fault=no; fi
   fi
 
-  # DDS Security: off unless --set security.enabled=true (or 1, yes, on), as natively (docs/security.md).
-  secured=0
+  # DDS Security: on unless --set security.enabled=false (or 0, no, off), as natively (docs/security.md).
+  secured=1
   for a in "${orch_args[@]:-}"; do
-    case "$a" in security.enabled=true|security.enabled=1|security.enabled=yes|security.enabled=on) secured=1 ;;
-                 security.enabled=*) secured=0 ;; esac
+    case "$a" in security.enabled=false|security.enabled=0|security.enabled=no|security.enabled=off) secured=0 ;;
+                 security.enabled=*) secured=1 ;; esac
   done
+  # A Swarm's processes discover one another through the Discovery Server (docker/stack.yaml), which has no
+  # identity of its own, so secured participants would never discover each other through it.
+  if [ "${1:-compose}" = swarm ] && [ "$secured" = 1 ]; then
+    secured=0
+    orch_args+=(--set security.enabled=false)
+  fi
   # A run that restarts a process (docker/fault.sh) runs unsecured, as natively (docs/security.md): a process
   # restarted into a running secured run stalled it in Fast DDS 2.9.1.
   if [ "$fault" = yes ] && [ "$secured" = 1 ]; then

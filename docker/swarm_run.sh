@@ -39,7 +39,7 @@ fi
 [ "$(docker info -f '{{.Swarm.ControlAvailable}}')" = true ] ||
   { echo "swarm_run.sh: this node is not a manager of its swarm: run it on a manager (docker node ls there)" >&2; exit 2; }
 
-resolve_run_options
+resolve_run_options swarm
 [ "$build" -eq 0 ] || build_image
 
 # 2. The legs' nodes.

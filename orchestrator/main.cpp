@@ -109,7 +109,7 @@ int run_command(const RunOptions& o) {
     std::cerr << "orchestrator: --mode inprocess runs as fast as it can; realtime timing needs --mode dds\n";
     return 2;
   }
-  // DDS Security (security.enabled, off by default; docs/security.md). The folder of $NEUROLOCO_SECURITY_DIR if set,
+  // DDS Security (security.enabled, on by default; docs/security.md). The folder of $NEUROLOCO_SECURITY_DIR if set,
   // else build/security, which scripts/make_certs.sh makes (or checks) before the run. Attached, the processes were
   // given their certificates by whoever started them, and the orchestrator uses the folder it is given.
   std::string security_dir;
@@ -456,7 +456,8 @@ int main(int argc, char** argv) {
     RunOptions lo;
     lo.scenario = (fs::path(NEUROLOCO_SOURCE_DIR) / "scenarios" / "flat.yaml").string();
     lo.out = std::string(tmp) + "/loop";
-    lo.sets = {"duration=10", "timing=lockstep"};
+    // Unsecured, as the floor's ping-pongs are: `bench security` measures what security adds.
+    lo.sets = {"duration=10", "timing=lockstep", "security.enabled=false"};
     lo.report = false;
     if (run_command(lo) != 0) return 1;
     RunOptions in = lo;  // the same scenario in one process: the plant's and the circuits' part of a tick

@@ -7,9 +7,9 @@ const ParamTable<SecurityParams>& security_param_table() {
   static const ParamTable<S> table{
       "security",
       {
-          {"enabled", &S::enabled, 0, 0, 1, "bool",
-           "DDS Security for DDS runs (off by default, docs/security.md says why): each process authenticated by its certificate, allowed only its own topics, "
-           "everything encrypted (docs/security.md); no effect in-process"},
+          {"enabled", &S::enabled, 1, 0, 1, "bool",
+           "DDS Security for DDS runs (on by default; false to compare): each process authenticated by its certificate, allowed only its own topics, "
+           "everything encrypted and signed (docs/security.md); no effect in-process"},
       }};
   return table;
 }

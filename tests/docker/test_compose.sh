@@ -4,15 +4,17 @@
 #   bash tests/docker/test_compose.sh [WORK_DIR]
 #
 # Makes the base image (docker/make_base_image.sh) and the image, then runs through docker/compose_run.sh
-#   1. the flat experiment shortened to 6 s (hold_until is 4 s), and
+#   1. the flat experiment shortened to 6 s (hold_until is 4 s), secured (the default), then the same unsecured,
 #   2. tests/docker/fault_short.yaml: RF killed at 6 s by docker/fault.sh, started again at 8 s, 12 s in all,
-#   3. the flat experiment shortened to 6 s with the links impaired (--set impair=delay_ms=4,loss=0.05,seed=7),
+#   3. the flat experiment shortened to 6 s, unsecured, with the links impaired (--set
+#      impair=delay_ms=4,loss=0.05,seed=7),
 # and checks each run directory: scenario.yaml, telemetry.csv with duration x control_rate rows, events.csv,
 # summary.json, figures/*.png, every container's exit status 0 (the six leave on the orchestrator's STOP); for
-# the fault run also leg_lost and then leg_rejoined of RF in events.csv, and the kill and the restart of leg_RF
-# in injections.csv; for the impaired run that the tick's round trip (loop_us p50) grew by at least twice the
-# delay over the plain run's, that the containers' transports dropped the configured share of datagrams, and that
-# the body reflex's was not impaired. Exits 77 (skipped) when no Docker engine or no compose command is there. Every compose
+# the secured run that every process took its own identity and discovered by unicast alone, and that its
+# telemetry is the unsecured run's (but loop_us); for the fault run also leg_lost and then leg_rejoined of RF in
+# events.csv, and the kill and the restart of leg_RF in injections.csv; for the impaired run that the tick's round
+# trip (loop_us p50) grew by at least twice the delay over the plain unsecured run's, that the containers'
+# transports dropped the configured share of datagrams, and that the body reflex's was not impaired. Exits 77 (skipped) when no Docker engine or no compose command is there. Every compose
 # project it makes is named neuroloco_test_<its pid>_... and taken down at its exit, whatever happens.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -88,6 +90,45 @@ COMPOSE_PROJECT_NAME="${prefix}_flat" bash "$docker_dir/compose_run.sh" scenario
 step "flat run: status $rc, $(elapsed_since "$tr") s"
 check "the flat run's status is 0" test "$rc" -eq 0
 check_run_dir "$NEUROLOCO_RUNS/flat"
+check "flat: secured by default, every process with its own identity, discovering by unicast alone" \
+  /usr/bin/python3 - "$NEUROLOCO_RUNS/flat" <<'EOF'
+import sys
+d = sys.argv[1]
+bad = []
+for p in ("simulator", "body_reflex", "leg_RF", "leg_RH", "leg_LF", "leg_LH", "orchestrator"):
+    log = open(f"{d}/logs/{p}.log").read()
+    if f"DDS Security on (identity {p} of /certs)" not in log: bad.append(f"{p}: not secured")
+    if "discovery by unicast to" not in log: bad.append(f"{p}: no unicast discovery")
+secured = "enabled: true" in open(f"{d}/scenario.yaml").read().split("security:", 1)[1][:40]
+if not secured: bad.append("scenario.yaml does not record security.enabled: true")
+print("    " + ("; ".join(bad) if bad else "all seven secured, all by unicast"))
+sys.exit(1 if bad else 0)
+EOF
+
+step "flat experiment, 6 s, unsecured"
+tr=$(now_s)
+rc=0
+COMPOSE_PROJECT_NAME="${prefix}_open" bash "$docker_dir/compose_run.sh" scenarios/flat.yaml --no-build --name flat_open \
+  --set duration=6 --set security.enabled=false || rc=$?
+step "unsecured flat run: status $rc, $(elapsed_since "$tr") s"
+check "the unsecured flat run's status is 0" test "$rc" -eq 0
+check_run_dir "$NEUROLOCO_RUNS/flat_open"
+check "the secured run's telemetry is the unsecured run's (but loop_us)" \
+  /usr/bin/python3 - "$NEUROLOCO_RUNS/flat" "$NEUROLOCO_RUNS/flat_open" <<'EOF'
+import csv, json, os, sys
+def rows(d):
+    if not os.path.exists(f"{d}/telemetry.csv"):
+        return []
+    r = list(csv.reader(open(f"{d}/telemetry.csv")))
+    keep = [i for i, c in enumerate(r[0]) if c != "loop_us"]
+    return [[row[i] for i in keep] for row in r]
+sec, open_ = rows(sys.argv[1]), rows(sys.argv[2])
+diff = next((i for i, (x, y) in enumerate(zip(sec, open_)) if x != y), None)
+p50 = lambda d: json.load(open(f"{d}/summary.json"))["timing"]["loop_us_p50"]
+print(f"    secured {len(sec)} lines, unsecured {len(open_)}" + ("" if diff is None else f"; first difference at line {diff + 1}") +
+      f"; loop_us p50 {p50(sys.argv[1]):.0f} secured, {p50(sys.argv[2]):.0f} unsecured")
+sys.exit(0 if len(sec) > 1 and len(sec) == len(open_) and diff is None else 1)
+EOF
 
 step "fault experiment (tests/docker/fault_short.yaml)"
 tr=$(now_s)
@@ -104,13 +145,13 @@ step "impaired links, 6 s (delay 4 ms, loss 5 %)"
 tr=$(now_s)
 rc=0
 COMPOSE_PROJECT_NAME="${prefix}_impaired" bash "$docker_dir/compose_run.sh" scenarios/flat.yaml --no-build --name impaired \
-  --set duration=6 --set impair=delay_ms=4,loss=0.05,seed=7 || rc=$?
+  --set duration=6 --set security.enabled=false --set impair=delay_ms=4,loss=0.05,seed=7 || rc=$?
 step "impaired run: status $rc, $(elapsed_since "$tr") s"
 check "the impaired run's status is 0" test "$rc" -eq 0
 d="$NEUROLOCO_RUNS/impaired"
 check_run_dir "$d"
 check "impaired: round trip +2 x 4 ms, 5 % of the datagrams dropped, the body reflex unimpaired" \
-  /usr/bin/python3 - "$NEUROLOCO_RUNS/flat" "$d" <<'EOF'
+  /usr/bin/python3 - "$NEUROLOCO_RUNS/flat_open" "$d" <<'EOF'
 import json, math, re, sys
 plain, imp = sys.argv[1:3]
 p50 = lambda d: json.load(open(f"{d}/summary.json"))["timing"]["loop_us_p50"]
@@ -132,7 +173,7 @@ ok = 2 * 4000 * 0.95 <= grow <= 2 * 4000 + 50000 and sent > 1000 and abs(dropped
 sys.exit(0 if ok and not reflex and not plain_sim else 1)
 EOF
 
-left=$(for p in "${prefix}_flat" "${prefix}_fault" "${prefix}_impaired"; do docker ps -q --filter "label=com.docker.compose.project=$p"; done)
+left=$(for p in "${prefix}_flat" "${prefix}_open" "${prefix}_fault" "${prefix}_impaired"; do docker ps -q --filter "label=com.docker.compose.project=$p"; done)
 check "no container left running" test -z "$left"
 step "done: $failures check(s) failed (run directories in $NEUROLOCO_RUNS)"
 [ "$failures" -eq 0 ]

@@ -152,7 +152,7 @@ bool running(const Proc& p) {
 
 // An orchestrator run of the flat scenario started in the background (lockstep, `duration` s simulated).
 Proc start_run(const std::string& dir, int domain, std::vector<std::string> sets, int duration = 4) {
-  // Secured unless `sets` says otherwise (a later --set wins): security is off by default.
+  // Secured unless `sets` says otherwise (a later --set wins), whatever the default (on).
   sets.insert(sets.begin(), {"duration=" + std::to_string(duration), "hold_until=1", "security.enabled=true"});
   return start(orchestrator_run("dds", dir, domain, sets), dir + ".out");
 }

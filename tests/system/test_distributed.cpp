@@ -52,6 +52,11 @@ TEST(Distributed, LockstepDdsRunEqualsInProcessRun) {
   for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "first difference at line " << i + 1;
   // The robot did move (the comparison is not of two idle runs).
   EXPECT_NE(a[100], a[400]);
+  // Secured by default: every process with its own identity.
+  for (const char* p : {"simulator", "body_reflex", "leg_RF", "leg_RH", "leg_LF", "leg_LH"})
+    EXPECT_NE(slurp(dds_dir + "/logs/" + p + ".log").find(std::string("DDS Security on (identity ") + p + " of "),
+              std::string::npos)
+        << p;
   for (const char* f : {"scenario.yaml", "events.csv", "summary.json"}) EXPECT_TRUE(fs::exists(dds_dir + "/" + f)) << f;
   EXPECT_NE(slurp(dds_dir + "/events.csv").find(",drop,"), std::string::npos);
   const std::string summary = slurp(dds_dir + "/summary.json");

@@ -350,14 +350,17 @@ TEST(Faults, KilledOrchestratorTakesItsProcessesWithItAndTheNextRunIsClean) {
 
 // A second controller of one leg joining a running run (started by hand, or by a compose mistake): the simulator
 // refuses its commands and records it; the leg's own controller goes on alone, so the run equals the
-// in-process run value for value.
+// in-process run value for value. The run is secured (the default), and the second controller holds the leg's
+// own identity, as a second copy of its container would; it discovers as the run's processes do.
 TEST(Faults, ASecondControllerOfALegIsRefusedAndRecorded) {
   const int domain = test_domain();
   const std::vector<std::string> sets{"duration=120", "hold_until=1"};
   const std::string dir = fresh_dir("dup_dds"), inp = fresh_dir("dup_inproc");
   const Proc orch = start(orchestrator_run("dds", dir, domain, sets), ::testing::TempDir() + "/dup_orch.txt");
   ASSERT_GE(wait_rows(dir, 100), 100u) << slurp(orch.out);
-  const Proc dup = start({kBin + "/leg_controller", "--leg", "RF", "--domain", std::to_string(domain)},
+  const Proc dup = start({"/usr/bin/env", "NEUROLOCO_SECURITY_DIR=" + fs::path(kBin).parent_path().string() + "/security",
+                          "NEUROLOCO_DISCOVERY=loopback", kBin + "/leg_controller", "--leg", "RF", "--domain",
+                          std::to_string(domain)},
                          ::testing::TempDir() + "/dup_leg.txt");
   const bool seen = wait_for_text(dir + "/events.csv", ",duplicate_controller,RF", 60s);
   const int st = wait_exit(orch, 5min);
