@@ -152,8 +152,8 @@ resolve_run_options() {  # compose or swarm
     case "$a" in security.enabled=false|security.enabled=0|security.enabled=no|security.enabled=off) secured=0 ;;
                  security.enabled=*) secured=1 ;; esac
   done
-  # A Swarm's processes discover one another through the Discovery Server (docker/stack.yaml), which has no
-  # identity of its own, so secured participants would never discover each other through it.
+  # A Swarm's processes discover one another through a Discovery Server (docker/stack.yaml), which Fast DDS
+  # secures only since 2.10.0 (Debian bookworm has 2.9.1; docker/README.md): a Swarm run is not secured.
   if [ "${1:-compose}" = swarm ] && [ "$secured" = 1 ]; then
     secured=0
     orch_args+=(--set security.enabled=false)
