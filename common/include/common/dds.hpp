@@ -61,7 +61,7 @@ fdds::DataReaderQos reader_qos(Role role);
 // common/impaired_transport.hpp). A bad value of either is a std::runtime_error naming the variable.
 enum class Transport { kDefault, kShm, kUdp };
 
-// How a participant finds its peers (docs/distributed.md, "Discovery"):
+// How a participant finds its peers (docs/distributed.md, "QoS, by role"):
 //   kDefault   Fast DDS's own: SIMPLE discovery by multicast and unicast (or the Discovery Server that
 //              ROS_DISCOVERY_SERVER names, as in docker/stack.yaml);
 //   kLoopback  one host: the loopback's unicast alone, announced to the discovery ports of participant ids 0-31
