@@ -114,21 +114,7 @@ step "unsecured flat run: status $rc, $(elapsed_since "$tr") s"
 check "the unsecured flat run's status is 0" test "$rc" -eq 0
 check_run_dir "$NEUROLOCO_RUNS/flat_open"
 check "the secured run's telemetry is the unsecured run's (but loop_us)" \
-  /usr/bin/python3 - "$NEUROLOCO_RUNS/flat" "$NEUROLOCO_RUNS/flat_open" <<'EOF'
-import csv, json, os, sys
-def rows(d):
-    if not os.path.exists(f"{d}/telemetry.csv"):
-        return []
-    r = list(csv.reader(open(f"{d}/telemetry.csv")))
-    keep = [i for i, c in enumerate(r[0]) if c != "loop_us"]
-    return [[row[i] for i in keep] for row in r]
-sec, open_ = rows(sys.argv[1]), rows(sys.argv[2])
-diff = next((i for i, (x, y) in enumerate(zip(sec, open_)) if x != y), None)
-p50 = lambda d: json.load(open(f"{d}/summary.json"))["timing"]["loop_us_p50"]
-print(f"    secured {len(sec)} lines, unsecured {len(open_)}" + ("" if diff is None else f"; first difference at line {diff + 1}") +
-      f"; loop_us p50 {p50(sys.argv[1]):.0f} secured, {p50(sys.argv[2]):.0f} unsecured")
-sys.exit(0 if len(sec) > 1 and len(sec) == len(open_) and diff is None else 1)
-EOF
+  /usr/bin/python3 "$here/same_telemetry.py" secured="$NEUROLOCO_RUNS/flat" unsecured="$NEUROLOCO_RUNS/flat_open"
 
 step "fault experiment (tests/docker/fault_short.yaml)"
 tr=$(now_s)

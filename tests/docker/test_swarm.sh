@@ -131,23 +131,8 @@ COMPOSE_PROJECT_NAME="${prefix}_compose" bash "$docker_dir/compose_run.sh" scena
   --out "$work/flat_inprocess" >"$work/flat_inprocess.log" 2>&1 || true
 step "compose and in-process runs: $(elapsed_since "$tr") s"
 check "the swarm run's telemetry is the compose run's and the in-process run's (but loop_us)" \
-  /usr/bin/python3 - "$d" "$NEUROLOCO_RUNS/flat_compose" "$work/flat_inprocess" <<'EOF'
-import csv, os, sys
-def rows(d):
-    if not os.path.exists(f"{d}/telemetry.csv"):
-        return []
-    r = list(csv.reader(open(f"{d}/telemetry.csv")))
-    keep = [i for i, c in enumerate(r[0]) if c != "loop_us"]
-    return [[row[i] for i in keep] for row in r]
-swarm = rows(sys.argv[1])
-ok = len(swarm) > 1
-for what, d in (("compose", sys.argv[2]), ("in-process", sys.argv[3])):
-    other = rows(d)
-    diff = next((i for i, (x, y) in enumerate(zip(swarm, other)) if x != y), None)
-    print(f"    swarm {len(swarm)} lines, {what} {len(other)}" + ("" if diff is None else f"; first difference at line {diff + 1}"))
-    ok &= len(other) == len(swarm) and diff is None
-sys.exit(0 if ok else 1)
-EOF
+  /usr/bin/python3 "$here/same_telemetry.py" swarm="$d" compose="$NEUROLOCO_RUNS/flat_compose" \
+  in-process="$work/flat_inprocess"
 
 step "fault experiment (tests/docker/fault_short.yaml)"
 tr=$(now_s)
