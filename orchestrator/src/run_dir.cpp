@@ -32,6 +32,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Writes a whole file or none: one left partial (the disk full) is removed and named on stderr.
+void write_whole(const fs::path& path, const std::string& text) {
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << text;
+    if (f.flush()) return;
+  }
+  std::error_code ec;
+  fs::remove(path, ec);
+  std::cerr << "orchestrator: cannot write " << path.string() << " (is the disk full?); it is left out\n";
+}
+
 double monotonic_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -165,18 +177,16 @@ void RunDirectory::finish(const RunOutcome& o) {
       const analysis::GaitSummary g = analysis::analyze_run_dir(dir_, analysis_options(scenario_));
       text = analysis::merge_summary_json(text, g);
       summary_ = analysis::human_summary(g);
-      std::ofstream phases(fs::path(dir_) / "gait_phases.csv");
+      std::ostringstream phases, stance;
       analysis::write_phase_series_csv(phases, g);
-      std::ofstream stance(fs::path(dir_) / "stance.csv");
       analysis::write_stance_csv(stance, g);
+      write_whole(fs::path(dir_) / "gait_phases.csv", phases.str());
+      write_whole(fs::path(dir_) / "stance.csv", stance.str());
     }
   } catch (const std::exception& e) {
     analysis_error_ = e.what();
   }
-  std::ofstream f(fs::path(dir_) / "summary.json");
-  f << text << "\n";
-  f.close();
-  if (!f) std::cerr << "orchestrator: cannot write " << (fs::path(dir_) / "summary.json").string() << " (is the disk full?)\n";
+  write_whole(fs::path(dir_) / "summary.json", text + "\n");
 }
 
 void RunDirectory::draw_figures(const std::string& bin_dir) const {

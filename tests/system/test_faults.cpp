@@ -396,7 +396,8 @@ TEST(Faults, AFullDiskEndsTheRunWithAClearErrorAndWholeRows) {
     // In the namespace: the small file system, the run on it, then what it left copied out before it goes.
     const std::string script = "mount -t tmpfs -o size=256k nl '" + small + "' || exit 99; " + cmd + "> '" + kept +
                                "/out.txt' 2>&1; echo $? > '" + kept + "/rc'; cp '" + small + "/run/telemetry.csv' '" +
-                               kept + "/'; exit 0";
+                               kept + "/'; cd '" + small + "/run' && for f in *.csv *.json; do wc -c < \"$f\" | "
+                               "tr -d ' ' | sed \"s|^|$f |\"; done > '" + kept + "/sizes.txt'; exit 0";
     ASSERT_EQ(run({"/usr/bin/unshare", "-m", "/bin/sh", "-c", script}), 0) << mode;
     const std::string out = slurp(kept + "/out.txt");
     EXPECT_EQ(slurp(kept + "/rc"), "1\n") << mode << ": " << out;
@@ -405,6 +406,15 @@ TEST(Faults, AFullDiskEndsTheRunWithAClearErrorAndWholeRows) {
     const std::size_t rows = whole_rows(kept + "/telemetry.csv");
     EXPECT_GT(rows, 20u) << mode;
     EXPECT_LT(rows, 120u * 60u) << mode;
+    // What the run left beside the telemetry is whole or absent: no empty summary or derived file.
+    std::istringstream sizes(slurp(kept + "/sizes.txt"));
+    std::size_t files = 0;
+    for (std::string name, bytes; sizes >> name >> bytes; ++files) {
+      if (name == "gait_phases.csv" || name == "stance.csv" || name == "summary.json") {
+        EXPECT_NE(bytes, "0") << mode << ": " << name << " is empty";
+      }
+    }
+    EXPECT_GE(files, 2u) << mode << ": " << slurp(kept + "/sizes.txt");
     std::cout << mode << ": the disk filled after " << rows << " rows\n";
   }
 }
