@@ -117,13 +117,14 @@ int run_command(const RunOptions& o) {
   // A process restarted into a running secured run stalled it in Fast DDS 2.9.1 when its participants discovered
   // by multicast (the 20-restart run stopped after the 11th rejoin, no telemetry for 30 s; docs/security.md).
   // The processes this orchestrator starts discover over the loopback alone and survive it (6 of 6 such runs, 20
-  // rejoins each); attached ones discover by multicast, so an attached scenario that restarts a process runs
-  // unsecured, and says so.
+  // rejoins each). Attached ones discover as whoever started them chose (compose: unicast to the service names),
+  // and a secured restart there is not measured, so an attached scenario that restarts a process runs unsecured,
+  // and says so.
   const bool restarts = std::any_of(s.faults.begin(), s.faults.end(), [](const Fault& f) { return f.restarts(); });
   if (o.mode == "dds" && s.security.enabled && restarts && o.attach) {
-    std::cerr << "orchestrator: this attached scenario restarts a process, which DDS Security in Fast DDS 2.9.1 does "
-                 "not survive with discovery by multicast (docs/security.md): the run is not secured (recorded as "
-                 "security.enabled: false)\n";
+    std::cerr << "orchestrator: this attached scenario restarts a process, which DDS Security in Fast DDS 2.9.1 "
+                 "survived only with discovery over the loopback (docs/security.md): the run is not secured "
+                 "(recorded as security.enabled: false)\n";
     s.security.enabled = false;
   }
   if (o.mode == "dds" && s.security.enabled) {
