@@ -52,6 +52,15 @@ std::int64_t now_ns() {
       .count();
 }
 
+// Waits until the writer matches a reader and the reader a writer, at most `timeout`; whether both did.
+bool wait_both_matched(fdds::DataWriter* writer, fdds::DataReader* reader, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  auto both = [&] { return neuroloco::dds::matched_readers(writer) >= 1 && neuroloco::dds::matched_writers(reader) >= 1; };
+  while (!both() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  return both();
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
@@ -376,11 +385,7 @@ Measured run_pair(const Impairment& imp, std::size_t samples, std::chrono::micro
     if (!reader || !writer) throw std::runtime_error("cannot create the endpoints");
 
     // Both sides matched (discovery itself goes through the impaired writer side; it is repaired, being reliable).
-    const auto deadline = std::chrono::steady_clock::now() + 8s;
-    while ((neuroloco::dds::matched_readers(writer) < 1 || neuroloco::dds::matched_writers(reader) < 1) &&
-           std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(10ms);
-    if (neuroloco::dds::matched_readers(writer) < 1 || neuroloco::dds::matched_writers(reader) < 1) {
+    if (!wait_both_matched(writer, reader, 8s)) {
       remove(wp);
       remove(rp);
       throw std::runtime_error("the participants did not match");
@@ -596,10 +601,7 @@ TEST(DdsDiscovery, PeersByUnicastAloneFindEachOther) {
   auto* w = a.writer(a.topic<neuroloco::msg::LegSensorPubSubType>(topic), neuroloco::dds::Role::kTick);
   auto* r = b.reader(b.topic<neuroloco::msg::LegSensorPubSubType>(topic), neuroloco::dds::Role::kTick);
   // An upper bound only a real failure reaches: discovery is one announcement away.
-  const auto deadline = std::chrono::steady_clock::now() + 20s;
-  while ((neuroloco::dds::matched_readers(w) < 1 || neuroloco::dds::matched_writers(r) < 1) &&
-         std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(10ms);
+  wait_both_matched(w, r, 20s);
   EXPECT_EQ(neuroloco::dds::matched_readers(w), 1);
   EXPECT_EQ(neuroloco::dds::matched_writers(r), 1);
 }
