@@ -28,6 +28,9 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
+// How long a RUNNING peer's matched writer may stay not alive before tick 0 until its reader is made again.
+constexpr std::chrono::milliseconds kSilentBeforeRenewal{1000};
+
 // Processes whose RUNNING status the simulator waits for before tick 0.
 const std::vector<std::string> kPeers = [] {
   std::vector<std::string> p;
@@ -107,8 +110,16 @@ class SimulatorProcess : public TickTransport {
 
   // Waits until every peer reports RUNNING for this run (they have configured from the scenario) and every
   // leg's and the reflex's writer is alive (so that tick 0 starts with every process counted in).
+  //
+  // A peer RUNNING whose writer is matched but not alive for kSilentBeforeRenewal is waited for with that
+  // reader made again, once per run: a leg's controller asserts its writer every 50 ms, and once in about 100
+  // suites under load Fast DDS 2.9.1 kept such a writer not alive here for the whole 10 s while it was
+  // RUNNING and asserting (docs/distributed.md, "Liveliness"). A new reader matches the writer afresh, with a
+  // new liveliness record; a writer that is truly silent is still not alive in it.
   bool wait_for_peers(std::chrono::seconds timeout, std::string& missing) {
     std::map<std::string, bool> running;
+    std::map<std::string, Clock::time_point> silent_since;
+    std::map<std::string, bool> renewed;
     const auto deadline = Clock::now() + timeout;
     while (Clock::now() < deadline && !stop_requested()) {
       msg::ProcessStatus s;
@@ -117,19 +128,42 @@ class SimulatorProcess : public TickTransport {
       missing.clear();
       for (const auto& p : kPeers) {
         const auto leg = p.rfind("leg_", 0) == 0 ? leg_index(p.substr(4)) : std::nullopt;
-        auto* reader = leg ? command_[static_cast<std::size_t>(*leg)] : reflex_live_;
+        auto*& reader = leg ? command_[static_cast<std::size_t>(*leg)] : reflex_live_;
         const bool alive = dds::alive_writers(reader) > 0;
+        const bool matched = dds::matched_writers(reader) > 0;
+        if (running[p] && matched && !alive) {
+          const auto since = silent_since.emplace(p, Clock::now()).first->second;
+          if (!renewed[p] && Clock::now() - since >= kSilentBeforeRenewal) {
+            std::cerr << "simulator: " << p << " is RUNNING and its writer matched but not alive ("
+                      << dds::liveliness_detail(reader) << ") for "
+                      << std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - since).count()
+                      << " ms: its reader is made again\n";
+            renew(reader, leg.has_value());
+            renewed[p] = true;
+            ++readers_renewed_;
+          }
+        } else {
+          silent_since.erase(p);
+        }
         // Not alive: matched but its liveliness not asserted within the lease as this reader saw it, or not matched.
-        const std::string writer = dds::matched_writers(reader) > 0 ? "its writer matched, not alive" : "its writer not matched";
+        const std::string writer = matched ? "its writer matched, not alive (" + dds::liveliness_detail(reader) + ")"
+                                           : "its writer not matched";
         if (!running[p] || !alive)
           missing += (missing.empty() ? "" : ", ") + p +
                      (!running[p] ? (alive ? " (no RUNNING status)" : " (no RUNNING status, " + writer + ")")
-                                  : " (RUNNING, " + writer + ")");
+                                  : " (RUNNING, " + writer + (renewed[p] ? ", its reader made again" : "") + ")");
       }
       if (missing.empty()) return true;
       std::this_thread::sleep_for(5ms);
     }
     return false;
+  }
+
+  // Makes a liveliness reader again in its place (a leg's command reader also in the commands' wait set).
+  void renew(dds::fdds::DataReader*& reader, bool command) {
+    if (command) commands_ws_.detach_condition(reader->get_statuscondition());
+    reader = node_.renew(reader, dds::Role::kTickLive);
+    if (command) dds::attach_data_available(commands_ws_, reader);
   }
 
   int run_scenario(const std::string& yaml) {
@@ -145,6 +179,7 @@ class SimulatorProcess : public TickTransport {
     }
     status_.publish(msg::STATUS_RUNNING, run_);
     std::string missing;
+    readers_renewed_ = 0;
     if (!wait_for_peers(10s, missing)) {
       const std::string why = "these processes did not start the run: " + missing;
       std::cerr << "simulator: " << why << "\n";  // the log the orchestrator quotes when the simulator exits
@@ -173,6 +208,7 @@ class SimulatorProcess : public TickTransport {
     std::ostringstream detail;
     detail << "wall_s: " << st.wall_s << "\nlate_commands: " << st.late << "\noverruns: " << st.overruns
            << "\nsensor_resends: " << st.resends << "\nreflex_missed: " << reflex_missed_
+           << "\nreaders_renewed: " << readers_renewed_
            << "\ncommands_refused: " << st.commands.refused << "\ncommands_clamped: " << st.commands.clamped
            << "\ncommands_stale: " << stale_ << "\ncommands_foreign: " << foreign_ << "\n";
     if (!st.jitter_us.empty())
@@ -325,6 +361,7 @@ class SimulatorProcess : public TickTransport {
   std::array<long, kLegCount> newest_command_{};  // the tick of each leg's newest command used (-1: none yet)
   long reflex_tick_ = -1;  // the newest tick the body reflex has answered (seen on reflex/LH)
   long reflex_missed_ = 0;  // commands computed without the reflex of the previous tick
+  long readers_renewed_ = 0;  // liveliness readers made again before tick 0 (wait_for_peers)
   std::array<dds::fdds::InstanceHandle_t, kLegCount> owner_{};  // the writer of each leg's commands used (nil: none yet)
   std::array<long, kLegCount> owner_tick_{};     // the tick at which the owner's newest command was used
   std::array<bool, kLegCount> duplicate_told_{};  // duplicate_controller recorded for the leg

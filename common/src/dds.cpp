@@ -343,6 +343,13 @@ fdds::DataReader* Node::reader(fdds::Topic* topic, Role role) {
   return r;
 }
 
+fdds::DataReader* Node::renew(fdds::DataReader* old, Role role) {
+  const auto it = topics_.find(old->get_topicdescription()->get_name());
+  if (it == topics_.end() || subscriber_->delete_datareader(old) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error(name_ + ": cannot delete a reader to make it again");
+  return reader(it->second, role);
+}
+
 bool wait_for_data(fdds::WaitSet& ws, std::chrono::milliseconds timeout) {
   fdds::ConditionSeq active;
   // A negative timeout (a deadline already past) would wrap to seconds in Duration_t: wait not at all.
@@ -378,6 +385,13 @@ int alive_writers(fdds::DataReader* reader) {
   fdds::LivelinessChangedStatus s;
   reader->get_liveliness_changed_status(s);
   return s.alive_count;
+}
+
+std::string liveliness_detail(fdds::DataReader* reader) {
+  fdds::LivelinessChangedStatus s;
+  reader->get_liveliness_changed_status(s);
+  return "alive " + std::to_string(s.alive_count) + ", not alive " + std::to_string(s.not_alive_count) + " (of " +
+         std::to_string(matched_writers(reader)) + " matched)";
 }
 
 StatusPublisher::StatusPublisher(Node& node, std::string name)

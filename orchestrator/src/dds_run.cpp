@@ -371,6 +371,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
         out.overruns = d["overruns"].as<long>();
         out.resends = d["sensor_resends"].as<long>();
         out.reflex_missed = d["reflex_missed"].as<long>();
+        out.readers_renewed = d["readers_renewed"].as<long>();
         out.timing.commands = {d["commands_refused"].as<long>(), d["commands_clamped"].as<long>(),
                                d["commands_stale"].as<long>(), d["commands_foreign"].as<long>()};
         if (d["tick_jitter_us_p50"]) {

@@ -137,6 +137,7 @@ void RunDirectory::finish(const RunOutcome& o) {
   timing.set("overruns", o.overruns);
   timing.set("sensor_resends", o.resends);
   timing.set("reflex_missed", o.reflex_missed);
+  timing.set("readers_renewed", o.readers_renewed);
   Json commands = Json::object();  // what became of the legs' commands (simulator/tick_loop.hpp, CommandCounts)
   commands.set("refused", o.timing.commands.refused);
   commands.set("clamped", o.timing.commands.clamped);

@@ -354,13 +354,17 @@ TEST(MalformedSamples, SamplesOfATickBeyondTheRunDoNotChangeALockstepRun) {
 namespace {
 
 // Leg RF's controller played by the test: it says READY and RUNNING as a leg does (and reads its reflex, unused),
-// and answers every tick the simulator sends RF. Its answers are bad by design: non-finite set points at every
-// fifth tick, set points far beyond every joint's range at the next, and before each answer a stale command of
-// three ticks before.
+// and answers every tick the simulator sends RF. With `bad` its answers are bad by design: non-finite set points
+// at every fifth tick, set points far beyond every joint's range at the next, and before each answer a stale
+// command of three ticks before; else each holds the leg where it is. With a `silence`, it asserts its command
+// writer's liveliness not at all before the run's START and for that long after it (a leg frozen as the run
+// starts).
 class BadLeg {
  public:
-  explicit BadLeg(int domain)
-      : node_("leg_RF", domain),
+  explicit BadLeg(int domain, bool bad = true, std::chrono::milliseconds silence = {})
+      : bad_(bad),
+        silence_(silence),
+        node_("leg_RF", domain),
         control_(node_.reader(node_.topic<msg::RunControlPubSubType>(ndds::kControlTopic), ndds::Role::kControl)),
         sensor_(node_.reader(node_.topic<msg::LegSensorPubSubType>(ndds::leg_sensor_topic(0)), ndds::Role::kTick)),
         command_(node_.writer(node_.topic<msg::LegCommandPubSubType>(ndds::leg_command_topic(0)), ndds::Role::kTickLive)),
@@ -376,7 +380,8 @@ class BadLeg {
       ready_ = true;
       status_.publish(msg::STATUS_READY, 0);
     }
-    if (ready_ && now - last_assert_ >= ndds::kLivelinessAssertPeriod) {
+    const bool silent = silence_.count() > 0 && (run_ == 0 || now - started_ < silence_);
+    if (ready_ && !silent && now - last_assert_ >= ndds::kLivelinessAssertPeriod) {
       command_->assert_liveliness();
       last_assert_ = now;
     }
@@ -384,6 +389,7 @@ class BadLeg {
     while (ndds::take_one(control_, c))
       if (c.command() == msg::CONTROL_START && run_ == 0) {
         run_ = c.run();
+        started_ = now;
         status_.publish(msg::STATUS_RUNNING, run_);
       } else if (c.command() == msg::CONTROL_STOP && c.run() == run_ && run_ != 0) {
         status_.publish(msg::STATUS_STOPPED, run_);
@@ -392,15 +398,15 @@ class BadLeg {
     while (ndds::take_one(sensor_, s)) {
       if (run_ == 0 || s.run() != run_ || static_cast<long>(s.tick()) <= answered_) continue;
       answered_ = s.tick();
-      if (s.tick() >= 3) {
+      if (bad_ && s.tick() >= 3) {
         write(s, s.tick() - 3, {s.q()[0], s.q()[1], s.q()[2]});
         ++stale;
       }
       std::array<double, 3> q{s.q()[0], s.q()[1], s.q()[2]};  // hold where it is
-      if (s.tick() % 5 == 1) {
+      if (bad_ && s.tick() % 5 == 1) {
         q = {std::nan(""), s.q()[1], std::numeric_limits<double>::infinity()};
         ++nonfinite;
-      } else if (s.tick() % 5 == 2) {
+      } else if (bad_ && s.tick() % 5 == 2) {
         q = {5.0, -5.0, 5.0};
         ++beyond;
       }
@@ -419,6 +425,9 @@ class BadLeg {
     command_->write(&c);
   }
 
+  bool bad_;
+  std::chrono::milliseconds silence_;
+  std::chrono::steady_clock::time_point started_{};
   ndds::Node node_;
   ndds::fdds::DataReader* control_;
   ndds::fdds::DataReader* sensor_;
@@ -431,30 +440,27 @@ class BadLeg {
   long answered_ = -1;
 };
 
-}  // namespace
-
-// A leg whose controller answers non-finite, out-of-range and stale commands: the plant holds the leg's last good
-// set point at a non-finite one (Plant tests show it is exactly as if that one had been sent again) and clamps
-// one beyond a joint's range; the stale ones are ignored; each is counted in summary.json, and the run completes.
-TEST(MalformedSamples, ALegAnsweringNonFiniteOutOfRangeOrStaleCommandsIsRefusedClampedAndCounted) {
+// Runs a 3 s lockstep scenario over DDS on test_domain() into `dir`, with leg RF played by `leg` and the other
+// processes started here, attached; true if the orchestrator ended the run well (else its output and the
+// simulator's log are added to the failure).
+::testing::AssertionResult run_with_played_leg(BadLeg& leg, const std::string& name, const std::string& dir) {
   const int domain = test_domain();
-  const std::string d = std::to_string(domain), dir = fresh_dir("bad_leg");
-  BadLeg bad(domain);
+  const std::string d = std::to_string(domain);
   std::vector<Proc> procs;
-  procs.push_back(start({kBin + "/simulator", "--domain", d}, ::testing::TempDir() + "/bad_leg_sim.txt"));
-  procs.push_back(start({kBin + "/body_reflex", "--domain", d}, ::testing::TempDir() + "/bad_leg_br.txt"));
-  for (const char* leg : {"RH", "LF", "LH"})
-    procs.push_back(start({kBin + "/leg_controller", "--leg", leg, "--domain", d},
-                          ::testing::TempDir() + "/bad_leg_" + leg + ".txt"));
+  procs.push_back(start({kBin + "/simulator", "--domain", d}, ::testing::TempDir() + "/" + name + "_sim.txt"));
+  procs.push_back(start({kBin + "/body_reflex", "--domain", d}, ::testing::TempDir() + "/" + name + "_br.txt"));
+  for (const char* L : {"RH", "LF", "LH"})
+    procs.push_back(start({kBin + "/leg_controller", "--leg", L, "--domain", d},
+                          ::testing::TempDir() + "/" + name + "_" + L + ".txt"));
   auto argv = orchestrator_run("dds", dir, domain, {"duration=3", "hold_until=1"});
   argv.push_back("--attach");
-  const Proc orch = start(argv, ::testing::TempDir() + "/bad_leg_orch.txt");
+  const Proc orch = start(argv, ::testing::TempDir() + "/" + name + "_orch.txt");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);  // a hang only
   int st = -1;
   while (std::chrono::steady_clock::now() < deadline) {
     if (waitpid(orch.pid, &st, WNOHANG) == orch.pid) break;
     st = -1;
-    bad.poll();
+    leg.poll();
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   if (st == -1) kill_group(orch);
@@ -462,7 +468,19 @@ TEST(MalformedSamples, ALegAnsweringNonFiniteOutOfRangeOrStaleCommandsIsRefusedC
     const int pst = wait_exit(p, std::chrono::seconds(10));
     if (pst == -1) kill_group(p);
   }
-  ASSERT_TRUE(st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0) << slurp(orch.out);
+  if (st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << slurp(orch.out) << "\nsimulator:\n" << slurp(procs[0].out);
+}
+
+}  // namespace
+
+// A leg whose controller answers non-finite, out-of-range and stale commands: the plant holds the leg's last good
+// set point at a non-finite one (Plant tests show it is exactly as if that one had been sent again) and clamps
+// one beyond a joint's range; the stale ones are ignored; each is counted in summary.json, and the run completes.
+TEST(MalformedSamples, ALegAnsweringNonFiniteOutOfRangeOrStaleCommandsIsRefusedClampedAndCounted) {
+  BadLeg bad(test_domain());
+  const std::string dir = fresh_dir("bad_leg");
+  ASSERT_TRUE(run_with_played_leg(bad, "bad_leg", dir));
   const std::string summary = slurp(dir + "/summary.json");
   EXPECT_EQ(json_number(summary, "refused"), bad.nonfinite) << summary;  // each answered a tick and was used
   EXPECT_GE(json_number(summary, "clamped"), bad.beyond) << summary;
@@ -486,5 +504,26 @@ TEST(MalformedSamples, ALegAnsweringNonFiniteOutOfRangeOrStaleCommandsIsRefusedC
         ASSERT_TRUE(std::isfinite(std::stod(c))) << "row " << rows << " column " << k;
       }
   }
+  EXPECT_EQ(rows, 180);
+}
+
+// A leg RUNNING whose command writer stays not alive at the simulator for a second before tick 0 (here one that
+// asserts it not at all until 3 s after the START) is waited for with its reader made again, once (wait_for_peers in
+// simulator/main.cpp): summary.json counts it, and the run starts once the leg asserts again and completes with
+// the leg never lost.
+TEST(MalformedSamples, ALegSilentAtTheStartIsWaitedForWithItsReaderMadeAgain) {
+  BadLeg silent(test_domain(), false, std::chrono::milliseconds(3000));
+  const std::string dir = fresh_dir("silent_leg");
+  ASSERT_TRUE(run_with_played_leg(silent, "silent_leg", dir));
+  const std::string summary = slurp(dir + "/summary.json");
+  EXPECT_EQ(json_number(summary, "readers_renewed"), 1) << summary;
+  EXPECT_EQ(json_number(summary, "refused"), 0) << summary;
+  EXPECT_NE(slurp(::testing::TempDir() + "/silent_leg_sim.txt").find("leg_RF is RUNNING and its writer matched but not alive"),
+            std::string::npos);
+  const std::string events = slurp(dir + "/events.csv");
+  EXPECT_EQ(events.find("leg_lost"), std::string::npos) << events;
+  std::ifstream f(dir + "/telemetry.csv");
+  long rows = -1;
+  for (std::string line; std::getline(f, line);) ++rows;
   EXPECT_EQ(rows, 180);
 }

@@ -113,6 +113,9 @@ class Node {
 
   fdds::DataWriter* writer(fdds::Topic* topic, Role role);
   fdds::DataReader* reader(fdds::Topic* topic, Role role);
+  // Deletes `old` and makes a reader of the same topic and role in its place (the new one matches its writers
+  // afresh, with a new liveliness record of each); throws std::runtime_error on failure.
+  fdds::DataReader* renew(fdds::DataReader* old, Role role);
   fdds::DomainParticipant* participant() const { return participant_; }
   const std::string& name() const { return name_; }
   bool secured() const { return secured_; }
@@ -153,6 +156,8 @@ int matched_writers(fdds::DataReader* reader);
 int matched_readers(fdds::DataWriter* writer);
 // Number of matched writers whose liveliness is currently asserted (kTickLive topics).
 int alive_writers(fdds::DataReader* reader);
+// A reader's liveliness status as a process's log gives it: "alive 0, not alive 1 (of 1 matched)".
+std::string liveliness_detail(fdds::DataReader* reader);
 
 // At the end of a run the orchestrator leaves first: a process that has said STOPPED keeps its participant until
 // no writer matches its run/control reader any more (the orchestrator deleted its participant), at most `max`, or
