@@ -158,12 +158,8 @@ resolve_run_options() {  # compose or swarm
     secured=0
     orch_args+=(--set security.enabled=false)
   fi
-  # A run that restarts a process (docker/fault.sh) runs unsecured, as natively (docs/security.md): a process
-  # restarted into a running secured run stalled it in Fast DDS 2.9.1.
-  if [ "$fault" = yes ] && [ "$secured" = 1 ]; then
-    secured=0
-    orch_args+=(--set security.enabled=false)
-  fi
+  # A run that restarts a process (docker/fault.sh) is secured too: the containers discover by unicast alone
+  # (docker/compose.yaml), with which a process restarted into a secured run survives (docs/security.md).
   export NEUROLOCO_CERTS=${NEUROLOCO_CERTS:-$repo_dir/build/security}
   if [ "$secured" = 1 ]; then
     bash "$repo_dir/scripts/make_certs.sh" "$NEUROLOCO_CERTS"

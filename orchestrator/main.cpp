@@ -116,15 +116,16 @@ int run_command(const RunOptions& o) {
   bool make_certs = false;
   // A process restarted into a running secured run stalled it in Fast DDS 2.9.1 when its participants discovered
   // by multicast (the 20-restart run stopped after the 11th rejoin, no telemetry for 30 s; docs/security.md).
-  // The processes this orchestrator starts discover over the loopback alone and survive it (6 of 6 such runs, 20
-  // rejoins each). Attached ones discover as whoever started them chose (compose: unicast to the service names),
-  // and a secured restart there is not measured, so an attached scenario that restarts a process runs unsecured,
-  // and says so.
+  // Discovery by unicast alone survives it: the processes this orchestrator starts discover over the loopback
+  // (6 of 6 such runs, 20 rejoins each), and the containers of docker/compose.yaml by unicast to the service
+  // names, as this orchestrator's own $NEUROLOCO_DISCOVERY then says. An attached scenario that restarts a
+  // process with the orchestrator on Fast DDS's default discovery runs unsecured, and says so.
   const bool restarts = std::any_of(s.faults.begin(), s.faults.end(), [](const Fault& f) { return f.restarts(); });
-  if (o.mode == "dds" && s.security.enabled && restarts && o.attach) {
+  if (o.mode == "dds" && s.security.enabled && restarts && o.attach &&
+      neuroloco::dds::discovery_from_env().kind == neuroloco::dds::Discovery::Kind::kDefault) {
     std::cerr << "orchestrator: this attached scenario restarts a process, which DDS Security in Fast DDS 2.9.1 "
-                 "survived only with discovery over the loopback (docs/security.md): the run is not secured "
-                 "(recorded as security.enabled: false)\n";
+                 "survived only with discovery by unicast alone (docs/security.md; " << neuroloco::dds::kDiscoveryVariable
+              << " is not set here): the run is not secured (recorded as security.enabled: false)\n";
     s.security.enabled = false;
   }
   if (o.mode == "dds" && s.security.enabled) {

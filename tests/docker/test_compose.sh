@@ -5,13 +5,14 @@
 #
 # Makes the base image (docker/make_base_image.sh) and the image, then runs through docker/compose_run.sh
 #   1. the flat experiment shortened to 6 s (hold_until is 4 s), secured (the default), then the same unsecured,
-#   2. tests/docker/fault_short.yaml: RF killed at 6 s by docker/fault.sh, started again at 8 s, 12 s in all,
+#   2. tests/docker/fault_short.yaml, secured: RF killed at 6 s by docker/fault.sh, started again at 8 s, 12 s in all,
 #   3. the flat experiment shortened to 6 s, unsecured, with the links impaired (--set
 #      impair=delay_ms=4,loss=0.05,seed=7),
 # and checks each run directory: scenario.yaml, telemetry.csv with duration x control_rate rows, events.csv,
 # summary.json, figures/*.png, every container's exit status 0 (the six leave on the orchestrator's STOP); for
 # the secured run that every process took its own identity and discovered by unicast alone, and that its
-# telemetry is the unsecured run's (but loop_us); for the fault run also leg_lost and then leg_rejoined of RF in
+# telemetry is the unsecured run's (but loop_us); for the fault run that every process was secured (leg_RF at both
+# its starts), and leg_lost and then leg_rejoined of RF in
 # events.csv, and the kill and the restart of leg_RF in injections.csv; for the impaired run that the tick's round
 # trip (loop_us p50) grew by at least twice the delay over the plain unsecured run's, that the containers'
 # transports dropped the configured share of datagrams, and that the body reflex's was not impaired. Exits 77 (skipped) when no Docker engine or no compose command is there. Every compose
@@ -126,6 +127,19 @@ check "the fault run's status is 0" test "$rc" -eq 0
 d="$NEUROLOCO_RUNS/fault"
 check_run_dir "$d"
 check_fault_run "$d" restart
+check "fault: secured, every process with its own identity, the restarted leg_RF too" \
+  /usr/bin/python3 - "$d" <<'EOF'
+import re, sys
+d = sys.argv[1]
+bad = []
+for p in ("simulator", "body_reflex", "leg_RF", "leg_RH", "leg_LF", "leg_LH", "orchestrator"):
+    n = open(f"{d}/logs/{p}.log").read().count(f"DDS Security on (identity {p} of /certs)")
+    if n != (2 if p == "leg_RF" else 1): bad.append(f"{p}: secured {n} times")
+if not re.search(r"^security:\n  enabled: true$", open(f"{d}/scenario.yaml").read(), re.M):
+    bad.append("scenario.yaml: security.enabled is not true")
+print("    " + ("; ".join(bad) if bad else "all seven secured, leg_RF twice (started and restarted)"))
+sys.exit(1 if bad else 0)
+EOF
 
 step "impaired links, 6 s (delay 4 ms, loss 5 %)"
 tr=$(now_s)

@@ -556,3 +556,28 @@ TEST(Security, SecuredLockstepRunEqualsUnsecuredRun) {
   EXPECT_NE(slurp(on + "/scenario.yaml").find("security:\n  enabled: true"), std::string::npos);
   EXPECT_NE(slurp(off + "/scenario.yaml").find("security:\n  enabled: false"), std::string::npos);
 }
+
+// An attached run whose faults restart a process is secured only when the orchestrator discovers by unicast
+// alone ($NEUROLOCO_DISCOVERY loopback or peers:, as docker/compose.yaml gives every container): with Fast DDS's
+// default discovery a restarted process stalled secured runs (docs/security.md, "Limits"), so the orchestrator
+// then runs it unsecured and says so. No process is there to attach to: the run ends at its discovery timeout,
+// after scenario.yaml has recorded the choice.
+TEST(Security, AnAttachedRunThatRestartsAProcessIsSecuredOnlyWithUnicastDiscovery) {
+  ::setenv(nd::kSecurityDirVariable, certs().c_str(), 1);
+  for (const char* discovery : {"", "loopback", "peers:localhost"}) {
+    const std::string dir = fresh_dir(std::string("attached_restarts_") + (*discovery ? discovery : "default"));
+    ::setenv(nd::kDiscoveryVariable, discovery, 1);
+    std::string out;
+    run({kBin + "/orchestrator", "run", kSrc + "/scenarios/fault_leg.yaml", "--mode", "dds", "--attach",
+         "--discovery-timeout", "1", "--domain", std::to_string(test_domain()), "--out", dir, "--no-figures"},
+        &out);
+    const bool secured = *discovery != '\0';
+    EXPECT_EQ(out.find("restarts a process") == std::string::npos, secured) << discovery << ": " << out;
+    EXPECT_EQ(out.find("the run is not secured") == std::string::npos, secured) << discovery << ": " << out;
+    EXPECT_NE(slurp(dir + "/scenario.yaml").find(secured ? "security:\n  enabled: true" : "security:\n  enabled: false"),
+              std::string::npos)
+        << discovery << ": " << slurp(dir + "/scenario.yaml");
+  }
+  ::unsetenv(nd::kDiscoveryVariable);
+  ::unsetenv(nd::kSecurityDirVariable);
+}
