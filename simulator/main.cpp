@@ -112,9 +112,9 @@ class SimulatorProcess : public TickTransport {
   // leg's and the reflex's writer is alive (so that tick 0 starts with every process counted in).
   //
   // A peer RUNNING whose writer is matched but not alive for kSilentBeforeRenewal is waited for with that
-  // reader made again, once per run: a leg's controller asserts its writer every 50 ms, and once in about 100
-  // suites under load Fast DDS 2.9.1 kept such a writer not alive here for the whole 10 s while it was
-  // RUNNING and asserting (docs/distributed.md, "Liveliness"). A new reader matches the writer afresh, with a
+  // reader made again, once per run: a leg's controller asserts its writer every 50 ms, and once in 17 runs of
+  // the suite under load Fast DDS 2.9.1 kept such a writer not alive here for the whole 10 s while it was
+  // RUNNING and asserting (docs/distributed.md, "Before tick 0"). A new reader matches the writer afresh, with a
   // new liveliness record; a writer that is truly silent is still not alive in it.
   bool wait_for_peers(std::chrono::seconds timeout, std::string& missing) {
     std::map<std::string, bool> running;
