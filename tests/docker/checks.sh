@@ -55,3 +55,24 @@ ok = (lines[0] == "wall_ns,action,process" and [r[1:] for r in rows] == [["kill"
 sys.exit(0 if ok else 1)
 EOF
 }
+
+# A secured compose run: every process's log names its own identity of /certs once per start (twice for the one
+# process given, restarted by docker/fault.sh) and its discovery by unicast, and scenario.yaml records
+# security.enabled: true.
+check_secured_run() {  # dir, label, [restarted process]
+  check "$2: secured, every process with its own identity at each start, discovering by unicast alone" \
+    /usr/bin/python3 - "$1" "${3:-}" <<'EOF'
+import re, sys
+d, restarted = sys.argv[1], sys.argv[2]
+bad = []
+for p in ("simulator", "body_reflex", "leg_RF", "leg_RH", "leg_LF", "leg_LH", "orchestrator"):
+    log = open(f"{d}/logs/{p}.log").read()
+    n, want = log.count(f"DDS Security on (identity {p} of /certs)"), 2 if p == restarted else 1
+    if n != want: bad.append(f"{p}: secured {n} times, {want} expected")
+    if "discovery by unicast to" not in log: bad.append(f"{p}: no unicast discovery")
+if not re.search(r"^security:\n  enabled: true$", open(f"{d}/scenario.yaml").read(), re.M):
+    bad.append("scenario.yaml does not record security.enabled: true")
+print("    " + ("; ".join(bad) if bad else "all seven secured, all by unicast" + (f", {restarted} at both its starts" if restarted else "")))
+sys.exit(1 if bad else 0)
+EOF
+}

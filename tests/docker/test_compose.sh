@@ -91,20 +91,7 @@ COMPOSE_PROJECT_NAME="${prefix}_flat" bash "$docker_dir/compose_run.sh" scenario
 step "flat run: status $rc, $(elapsed_since "$tr") s"
 check "the flat run's status is 0" test "$rc" -eq 0
 check_run_dir "$NEUROLOCO_RUNS/flat"
-check "flat: secured by default, every process with its own identity, discovering by unicast alone" \
-  /usr/bin/python3 - "$NEUROLOCO_RUNS/flat" <<'EOF'
-import sys
-d = sys.argv[1]
-bad = []
-for p in ("simulator", "body_reflex", "leg_RF", "leg_RH", "leg_LF", "leg_LH", "orchestrator"):
-    log = open(f"{d}/logs/{p}.log").read()
-    if f"DDS Security on (identity {p} of /certs)" not in log: bad.append(f"{p}: not secured")
-    if "discovery by unicast to" not in log: bad.append(f"{p}: no unicast discovery")
-secured = "enabled: true" in open(f"{d}/scenario.yaml").read().split("security:", 1)[1][:40]
-if not secured: bad.append("scenario.yaml does not record security.enabled: true")
-print("    " + ("; ".join(bad) if bad else "all seven secured, all by unicast"))
-sys.exit(1 if bad else 0)
-EOF
+check_secured_run "$NEUROLOCO_RUNS/flat" flat
 
 step "flat experiment, 6 s, unsecured"
 tr=$(now_s)
@@ -127,19 +114,7 @@ check "the fault run's status is 0" test "$rc" -eq 0
 d="$NEUROLOCO_RUNS/fault"
 check_run_dir "$d"
 check_fault_run "$d" restart
-check "fault: secured, every process with its own identity, the restarted leg_RF too" \
-  /usr/bin/python3 - "$d" <<'EOF'
-import re, sys
-d = sys.argv[1]
-bad = []
-for p in ("simulator", "body_reflex", "leg_RF", "leg_RH", "leg_LF", "leg_LH", "orchestrator"):
-    n = open(f"{d}/logs/{p}.log").read().count(f"DDS Security on (identity {p} of /certs)")
-    if n != (2 if p == "leg_RF" else 1): bad.append(f"{p}: secured {n} times")
-if not re.search(r"^security:\n  enabled: true$", open(f"{d}/scenario.yaml").read(), re.M):
-    bad.append("scenario.yaml: security.enabled is not true")
-print("    " + ("; ".join(bad) if bad else "all seven secured, leg_RF twice (started and restarted)"))
-sys.exit(1 if bad else 0)
-EOF
+check_secured_run "$d" fault leg_RF
 
 step "impaired links, 6 s (delay 4 ms, loss 5 %)"
 tr=$(now_s)
