@@ -359,9 +359,9 @@ namespace {
 // command of three ticks before; else each holds the leg where it is. With a `silence`, it asserts its command
 // writer's liveliness not at all before the run's START and for that long after it (a leg frozen as the run
 // starts).
-class BadLeg {
+class PlayedLeg {
  public:
-  explicit BadLeg(int domain, bool bad = true, std::chrono::milliseconds silence = {})
+  explicit PlayedLeg(int domain, bool bad = true, std::chrono::milliseconds silence = {})
       : bad_(bad),
         silence_(silence),
         node_("leg_RF", domain),
@@ -443,7 +443,7 @@ class BadLeg {
 // Runs a 3 s lockstep scenario over DDS on test_domain() into `dir`, with leg RF played by `leg` and the other
 // processes started here, attached; true if the orchestrator ended the run well (else its output and the
 // simulator's log are added to the failure).
-::testing::AssertionResult run_with_played_leg(BadLeg& leg, const std::string& name, const std::string& dir) {
+::testing::AssertionResult run_with_played_leg(PlayedLeg& leg, const std::string& name, const std::string& dir) {
   const int domain = test_domain();
   const std::string d = std::to_string(domain);
   std::vector<Proc> procs;
@@ -478,7 +478,7 @@ class BadLeg {
 // set point at a non-finite one (Plant tests show it is exactly as if that one had been sent again) and clamps
 // one beyond a joint's range; the stale ones are ignored; each is counted in summary.json, and the run completes.
 TEST(MalformedSamples, ALegAnsweringNonFiniteOutOfRangeOrStaleCommandsIsRefusedClampedAndCounted) {
-  BadLeg bad(test_domain());
+  PlayedLeg bad(test_domain());
   const std::string dir = fresh_dir("bad_leg");
   ASSERT_TRUE(run_with_played_leg(bad, "bad_leg", dir));
   const std::string summary = slurp(dir + "/summary.json");
@@ -512,7 +512,7 @@ TEST(MalformedSamples, ALegAnsweringNonFiniteOutOfRangeOrStaleCommandsIsRefusedC
 // simulator/main.cpp): summary.json counts it, and the run starts once the leg asserts again and completes with
 // the leg never lost.
 TEST(MalformedSamples, ALegSilentAtTheStartIsWaitedForWithItsReaderMadeAgain) {
-  BadLeg silent(test_domain(), false, std::chrono::milliseconds(3000));
+  PlayedLeg silent(test_domain(), false, std::chrono::milliseconds(3000));
   const std::string dir = fresh_dir("silent_leg");
   ASSERT_TRUE(run_with_played_leg(silent, "silent_leg", dir));
   const std::string summary = slurp(dir + "/summary.json");
