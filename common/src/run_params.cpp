@@ -20,6 +20,9 @@ const ParamTable<RunParams>& run_param_table() {
           Param<R>::choice("cpg_start", &R::cpg_start, {"in_phase", "random", "trot", "pace", "bound", "ds_walk", "ls_walk"},
                            "every CPG starts in the same state, each at a phase drawn from the seed, or where the "
                            "named gait puts it (ds_walk: each hind leg a quarter cycle after its fore leg)"),
+          {"cpg_start_hind_shift", &R::cpg_start_hind_shift, 0.0, -0.5, 0.5, "cycle",
+           "a named cpg_start's hind legs started this much later in their cycle than the gait puts them, both by "
+           "the same (ds_walk with 0.1: each hind leg 0.35 of a cycle after its fore leg; 0: the gait as named)"},
           Param<R>::text("impair", &R::impair, "",
                          "impaired links between the legs and the simulator (DDS runs): outgoing UDP datagrams of the "
                          "four legs and the simulator delayed and dropped, e.g. delay_ms=5,jitter_ms=1,loss=0.01,seed=1 "

@@ -98,7 +98,8 @@ LegConfig leg_config_from_yaml(const std::string& scenario_yaml, const std::stri
     if (run.cpg_start == "random")
       start = random_cpg_start(c.controller, seed, leg);
     else if (run.cpg_start != "in_phase")
-      start = patterned_cpg_start(c.controller, start_pattern_lags(run.cpg_start)[i] + shift);
+      start = patterned_cpg_start(c.controller, start_pattern_lags(run.cpg_start)[i] + shift +
+                                                    (is_hind(leg) ? run.cpg_start_hind_shift : 0.0));
     c.initial_o1[i] = start.first;
     c.initial_o2[i] = start.second;
   }

@@ -99,29 +99,37 @@ TEST(LegConfig, CpgStartInPhaseOrRandomFromTheSeed) {
 }
 
 // A patterned start puts each leg's CPG where the named gait has it: run free from its start, each leg's CPG
-// crosses zero upwards its pattern's lag (cycles, within one step's rounding) after RF's.
+// crosses zero upwards its pattern's lag (cycles, within one step's rounding) after RF's; cpg_start_hind_shift
+// adds to both hind legs' lags alone.
 TEST(LegConfig, PatternedStartsLagEachLegBehindRfByItsGaitsLag) {
-  for (const char* pattern : {"trot", "pace", "bound", "ds_walk", "ls_walk"}) {
-    const LegConfig c = leg_config_from_yaml(std::string("cpg_start: ") + pattern, "test");
-    const std::array<double, kLegCount> lags = start_pattern_lags(pattern);
-    std::array<double, kLegCount> first{};
-    double period = 0;
-    for (int i = 0; i < kLegCount; ++i) {
-      Cpg cpg(c.controller, c.initial_o1[i], c.initial_o2[i]);
-      std::vector<double> o1;
-      for (int n = 0; n < 400; ++n) cpg.step(0, 0, 0), o1.push_back(cpg.o1());
-      first[i] = test::upward_crossings(o1, 0.0).at(0);
-      period = test::mean_period(o1, 0);
+  for (const char* pattern : {"trot", "pace", "bound", "ds_walk", "ls_walk"})
+    for (double hind_shift : {0.0, 0.1, -0.05}) {
+      const LegConfig c = leg_config_from_yaml(std::string("cpg_start: ") + pattern +
+                                                   "\ncpg_start_hind_shift: " + std::to_string(hind_shift),
+                                               "test");
+      std::array<double, kLegCount> lags = start_pattern_lags(pattern);
+      lags[RH] += hind_shift, lags[LH] += hind_shift;
+      std::array<double, kLegCount> first{};
+      double period = 0;
+      for (int i = 0; i < kLegCount; ++i) {
+        Cpg cpg(c.controller, c.initial_o1[i], c.initial_o2[i]);
+        std::vector<double> o1;
+        for (int n = 0; n < 400; ++n) cpg.step(0, 0, 0), o1.push_back(cpg.o1());
+        first[i] = test::upward_crossings(o1, 0.0).at(0);
+        period = test::mean_period(o1, 0);
+      }
+      ASSERT_GT(period, 10.0);
+      for (int i = 1; i < kLegCount; ++i) {
+        const double lag = std::fmod((first[i] - first[0]) / period + 2.0, 1.0);
+        const double asked = std::fmod(lags[i] + 2.0, 1.0);
+        const double err = std::min(std::abs(lag - asked), 1.0 - std::abs(lag - asked));
+        EXPECT_LT(err, 1.5 / period) << pattern << " leg " << i << " hind shift " << hind_shift << ": lag " << lag
+                                     << ", asked " << asked;
+      }
     }
-    ASSERT_GT(period, 10.0);
-    for (int i = 1; i < kLegCount; ++i) {
-      const double lag = std::fmod((first[i] - first[0]) / period + 2.0, 1.0);
-      const double err = std::min(std::abs(lag - lags[i]), 1.0 - std::abs(lag - lags[i]));
-      EXPECT_LT(err, 1.5 / period) << pattern << " leg " << i << ": lag " << lag << ", asked " << lags[i];
-    }
-  }
   EXPECT_THROW(start_pattern_lags("gallop"), ParamError);
   EXPECT_THROW(leg_config_from_yaml("cpg_start: gallop", "test"), ParamError);
+  EXPECT_THROW(leg_config_from_yaml("cpg_start: trot\ncpg_start_hind_shift: 0.7", "test"), ParamError);
 }
 
 // The imposed mode keeps the gait's lags and starts the whole pattern at a phase drawn from the seed: two seeds

@@ -18,6 +18,8 @@ inline std::optional<int> leg_index(const std::string& name) {
   return std::nullopt;
 }
 
+inline bool is_hind(int leg) { return leg == RH || leg == LH; }
+
 inline const char* leg_name(int i) { return kLegNames.at(static_cast<std::size_t>(i)); }
 
 }  // namespace neuroloco

@@ -21,6 +21,7 @@ struct RunParams {
   std::string timing;           // lockstep | realtime
   std::string lost_leg_policy;  // hold | limp
   std::string cpg_start;        // in_phase (the paper's) | random (each leg's phase from the seed)
+  double cpg_start_hind_shift;  // cycles added to each hind leg's lag in a named cpg_start (0: as named)
   std::string impair;           // NEUROLOCO_IMPAIR spec of the legs' and simulator's processes; "" for none
 
   // Control ticks in the run (0 .. ticks() - 1): a sample of a later tick is not of this run.
