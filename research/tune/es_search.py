@@ -9,10 +9,12 @@ Each --range K=LO:HI:START is searched between LO and HI from START. A (mu/mu, l
 log weights, the step shrinking by 7 % a generation) runs each candidate in-process over the seeds (the landing
 phases) and scores it by the mean over seeds of its shortfalls against the targets: 5 for a fall; otherwise
 2 (speed short of --speed + 0.02) / --speed, (65 mm - the lowest foot's median clearance) / 60 mm, twice each
-foot's duty outside 0.47-0.73, stance pieces above 1, (|heading change| - 0.12) / 0.15 (each counted where
-positive). With --objective box the scenario has a box (terrain.obstacle) and a seed scores 0 if the trunk crossed it
+foot's duty outside 0.47-0.73, stance pieces above 1 (times --pieces-weight), (|heading change| - 0.12) / 0.15 (each counted where
+positive), and with --gait G 10 x (the largest circular distance of the relative phases to G's - 0.08).
+With --objective box the scenario has a box (terrain.obstacle) and a seed scores 0 if the trunk crossed it
 without a fall, else 1 plus the share of the way to the crossing target not covered (the obstacle section of
-summary.json). Writes OUT_DIR/log.jsonl (one line per candidate: score, settings, per-seed figures) and prints the
+summary.json). With --objective both, each seed's score is the gait's on --scenario plus the box's on
+--box-scenario, the same settings in both (a gait that walks the flat and climbs). Writes OUT_DIR/log.jsonl (one line per candidate: score, settings, per-seed figures) and prints the
 best candidate each generation. The margins inside the targets keep the search off their edges.
 """
 import argparse
@@ -36,8 +38,22 @@ def figures(summary):
     clear = [x if x is not None else 0.0 for x in lo["swing_clearance_m"].values()]
     duty = [x if x is not None else 1.0 for x in lo["duty_factor"].values()]
     pieces = [x if x is not None else 3.0 for x in lo["stance_pieces_per_stride"].values()]
+    phases = {leg: p["mean"] for leg, p in summary["gait"]["relative_phase"].items() if p["mean"] is not None}
     return dict(v=lo["speed_mps"], h=abs(lo["heading_change_rad"]), cl=min(clear), dmin=min(duty), dmax=max(duty),
-                pc=max(pieces))
+                pc=max(pieces), phases=phases)
+
+
+# Relative phases (lags behind RF of RH, LF, LH) of the gaits --gait can name (common/gait_patterns.cpp).
+GAIT_PHASES = {"trot": (0.5, 0.5, 0.0), "diagonal_sequence_walk": (0.25, 0.5, 0.75),
+               "lateral_sequence_walk": (0.75, 0.5, 0.25)}
+
+
+def gait_distance(f, gait):
+    """The largest circular distance of the run's mean relative phases to the named gait's (1 if one is missing)."""
+    want = dict(zip(("RH", "LF", "LH"), GAIT_PHASES[gait]))
+    if set(f["phases"]) != set(want):
+        return 1.0
+    return max(min(abs(f["phases"][k] - w) % 1.0, 1.0 - abs(f["phases"][k] - w) % 1.0) for k, w in want.items())
 
 
 def box_figures(summary):
@@ -57,11 +73,11 @@ def box_shortfall(f):
     return 1.0 + max(0.0, f["target_x"] - f["x_max"]) / f["target_x"]
 
 
-def shortfall(f, speed):
+def shortfall(f, speed, pieces_weight=1.0, gait=None):
     if f is None:
         return 5.0
-    return (2 * max(0.0, speed + 0.02 - f["v"]) / speed + max(0.0, 0.065 - f["cl"]) / 0.06
-            + 2 * (max(0.0, 0.47 - f["dmin"]) + max(0.0, f["dmax"] - 0.73)) + max(0.0, f["pc"] - 1.0)
+    return ((10 * max(0.0, gait_distance(f, gait) - 0.08) if gait else 0.0) + 2 * max(0.0, speed + 0.02 - f["v"]) / speed + max(0.0, 0.065 - f["cl"]) / 0.06
+            + 2 * (max(0.0, 0.47 - f["dmin"]) + max(0.0, f["dmax"] - 0.73)) + pieces_weight * max(0.0, f["pc"] - 1.0)
             + max(0.0, f["h"] - 0.12) / 0.15)
 
 
@@ -88,8 +104,9 @@ class Search:
         return [f"{k}={lo + (hi - lo) * xi:.5g}" for (k, lo, hi, _), xi in zip(self.ranges, x)]
 
     def run(self, job):
-        sets, seed, d = job
-        cmd = [self.a.orchestrator, "run", self.a.scenario, "--mode", "inprocess", "--no-figures", "--out", d,
+        sets, seed, d, kind = job
+        scenario = self.a.box_scenario if kind == "box" else self.a.scenario
+        cmd = [self.a.orchestrator, "run", scenario, "--mode", "inprocess", "--no-figures", "--out", d,
                "--set", f"seed={seed}", "--set", f"plant.noise.seed={seed}"]
         for s in self.a.set + sets:
             cmd += ["--set", s]
@@ -102,17 +119,21 @@ class Search:
         elif "bad scenario" in p.stderr:
             sys.exit(p.stderr.strip())
         shutil.rmtree(d, ignore_errors=True)
-        return box_figures(summary) if self.a.objective == "box" else figures(summary)
+        return box_figures(summary) if kind == "box" else figures(summary)
 
     def score(self, x, pool):
         self.count += 1
         sets = self.settings(x)
-        jobs = [(sets, s, os.path.join(self.a.out, "runs", f"{self.count}-{s}")) for s in self.seeds]
-        per_seed = list(pool.map(self.run, jobs))
-        if self.a.objective == "box":
-            total = float(np.mean([box_shortfall(f) for f in per_seed]))
-        else:
-            total = float(np.mean([shortfall(f, self.a.speed) for f in per_seed]))
+        kinds = {"gait": ["gait"], "box": ["box"], "both": ["gait", "box"]}[self.a.objective]
+        jobs = [(sets, s, os.path.join(self.a.out, "runs", f"{self.count}-{k}-{s}"), k)
+                for k in kinds for s in self.seeds]
+        results = list(pool.map(self.run, jobs))
+        per_seed = [dict(zip(kinds, results[i::len(self.seeds)])) for i in range(len(self.seeds))]
+        total = float(np.mean([sum(box_shortfall(f[k]) if k == "box"
+                                   else shortfall(f[k], self.a.speed, self.a.pieces_weight, self.a.gait) for k in kinds)
+                               for f in per_seed]))
+        if len(kinds) == 1:
+            per_seed = [f[kinds[0]] for f in per_seed]
         with open(os.path.join(self.a.out, "log.jsonl"), "a") as f:
             f.write(json.dumps(dict(score=total, sets=sets, seeds=self.seeds, figures=per_seed)) + "\n")
         return total
@@ -122,9 +143,16 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("out")
     ap.add_argument("--scenario", required=True)
-    ap.add_argument("--objective", choices=["gait", "box"], default="gait",
-                    help="gait: the locomotion targets; box: crossing the scenario's box without a fall")
+    ap.add_argument("--objective", choices=["gait", "box", "both"], default="gait",
+                    help="gait: the locomotion targets; box: crossing the scenario's box without a fall; both: "
+                         "the gait's targets on --scenario and the crossing of --box-scenario")
+    ap.add_argument("--box-scenario", help="the box scenario of --objective both")
     ap.add_argument("--speed", type=float, default=0.25, help="the speed target of --objective gait, m/s")
+    ap.add_argument("--pieces-weight", type=float, default=1.0,
+                    help="the weight of the stance pieces above 1 in the gait's score")
+    ap.add_argument("--gait", choices=sorted(GAIT_PHASES),
+                    help="the gait's footfalls must be this one: 10 times each relative phase's circular distance "
+                         "to it beyond 0.08 cycle is added to the score")
     ap.add_argument("--range", action="append", default=[], metavar="KEY=LO:HI:START")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a fixed override of every run")
     ap.add_argument("--seeds", default="1,2,3,4,5")
@@ -135,6 +163,10 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--orchestrator", default=os.path.join(REPO, "build", "bin", "orchestrator"))
     a = ap.parse_args()
+    if a.objective == "both" and not a.box_scenario:
+        sys.exit("es_search: --objective both needs --box-scenario")
+    if a.objective == "box":
+        a.box_scenario = a.scenario
     search = Search(a)
     n = len(search.ranges)
     mu = max(1, a.pop // 2)
