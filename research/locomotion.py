@@ -122,6 +122,27 @@ def fmt(v, f="{:.2f}"):
 # ---------------------------------------------------------------- the measurements
 
 GAITS = [("trot", "scenarios/trot_imposed.yaml"), ("walk", "scenarios/walk_imposed.yaml")]
+# The footfall pattern each imposed gait shows (relative phases: lags behind RF of RH, LF, LH,
+# common/gait_patterns.cpp), and the analysis's gait_match_tol for a named gait (docs/analysis.md).
+FOOTFALLS = {"trot": (0.5, 0.5, 0.0), "walk": (0.25, 0.5, 0.75)}
+GAIT_MATCH_TOL = 0.10
+
+
+def nearest(s):
+    """The analysis's nearest named gait of a run, or None."""
+    return (((s or {}).get("gait") or {}).get("nearest") or {}).get("name")
+
+
+def footfall_distance(s, gait):
+    """The largest circular distance (cycles) of a run's mean relative phases to the gait's pattern (nan: none)."""
+    d = [abs(x - w) % 1.0 for x, w in zip(footfall_lags(s), FOOTFALLS[gait])]
+    return max(min(x, 1.0 - x) for x in d)
+
+
+def footfall_lags(s):
+    """The mean relative phases (lags behind RF of RH, LF, LH, cycles) of a run, nan where missing."""
+    rp = ((s or {}).get("gait") or {}).get("relative_phase") or {}
+    return [num((rp.get(leg) or {}).get("mean")) for leg in ("RH", "LF", "LH")]
 
 
 def measure_gaits(runner, seeds, halved):
@@ -145,6 +166,7 @@ def measure_gaits(runner, seeds, halved):
         cot = [num(loco(r).get("cost_of_transport")) for r in runs if not fell(r)]  # a fallen robot has none
         falls40 = sum(fell(r) for r in runs)
         falls60 = sum(fell(r) for r in long)
+        dist = [footfall_distance(r, g) for r in runs if not fell(r)]
         row = {
             "gait": g, "n": len(seeds), "speed": speed, "heading": heading, "clear": clear, "duty": duty,
             "pieces": pieces, "cot": cot, "falls40": falls40, "falls60": falls60,
@@ -152,6 +174,8 @@ def measure_gaits(runner, seeds, halved):
             "ok_duty": DUTY_RANGE[0] <= min(duty) and max(duty) <= DUTY_RANGE[1],
             "ok_pieces": max(pieces) <= 1.0 + 1e-9, "ok_heading": max(heading) <= HEADING_TARGET,
             "ok_falls": falls60 == 0 and falls40 == 0,
+            "footfall_distance": max(dist, default=float("nan")),
+            "ok_footfalls": len(dist) == len(runs) and all(d <= GAIT_MATCH_TOL for d in dist),
         }
         if halved:
             h = [res[f"{g}_halved_s{s}"] for s in seeds]
@@ -226,13 +250,14 @@ def measure_obstacle(runner, seeds):
 # ---------------------------------------------------------------- tables
 
 def gait_table(rows, halved):
-    head = ["gait (10 s window, 40 s after the drop)", "speed m/s", "min clearance mm", "duty", "stance pieces",
+    head = ["gait (10 s window, 40 s after the drop)", "footfalls: largest distance to the gait's, cycle", "speed m/s", "min clearance mm", "duty", "stance pieces",
             "abs heading change rad", "cost of transport (runs without a fall)", "falls in 40 s / 60 s"]
     if halved:
         head.append("step halved: speed / stride change")
     out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         cells = [f"{r['gait']} ({r['n']} seeds)",
+                 f"{fmt(r['footfall_distance'])} (<= {GAIT_MATCH_TOL}: {mark(r['ok_footfalls'])})",
                  f"{rng(r['speed'], '{:.3f}')} (>= {SPEED_TARGET[r['gait']]}: {mark(r['ok_speed'])})",
                  f"{rng([c * 1000 for c in r['clear']], '{:.0f}')} (>= {CLEARANCE_TARGET * 1000:.0f}: "
                  f"{mark(r['ok_clear'])})",
@@ -249,11 +274,12 @@ def gait_table(rows, halved):
 
 
 def detail_table(detail):
-    out = ["| gait | seed | speed m/s | clearance mm RF/RH/LF/LH | duty RF/RH/LF/LH | pieces RF/RH/LF/LH | "
-           "heading rad | lateral drift m | cost of transport | fell |", "|---|---|---|---|---|---|---|---|---|---|"]
+    out = ["| gait | seed | footfalls: RH/LF/LH after RF, cycle (the analysis's nearest gait) | speed m/s | clearance mm RF/RH/LF/LH | duty RF/RH/LF/LH | pieces RF/RH/LF/LH | "
+           "heading rad | lateral drift m | cost of transport | fell |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for g, s, r in detail:
         lo = loco(r)
-        out.append(f"| {g} | {s} | {fmt(num(lo.get('speed_mps')), '{:.3f}')} | "
+        lags = "-" if fell(r) else f"{'/'.join(fmt(x) for x in footfall_lags(r))} ({nearest(r)})"
+        out.append(f"| {g} | {s} | {lags} | {fmt(num(lo.get('speed_mps')), '{:.3f}')} | "
                    f"{'/'.join(fmt(c * 1000, '{:.0f}') for c in legs(r, 'swing_clearance_m'))} | "
                    f"{'/'.join(fmt(c) for c in legs(r, 'duty_factor'))} | "
                    f"{'/'.join(fmt(c, '{:.1f}') for c in legs(r, 'stance_pieces_per_stride'))} | "

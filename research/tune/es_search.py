@@ -3,19 +3,22 @@
 
   research/tune/es_search.py OUT_DIR --scenario scenarios/walk_imposed.yaml --speed 0.25 \\
       --range controller.MI=0.09:0.18:0.13 --range controller.v=0.07:0.14:0.09 ... \\
-      [--set KEY=VALUE]... [--objective gait|box] [--seeds 1,2,3,4,5] [--gens 12] [--pop 10] [--sigma 0.12] [--rng 1] [--orchestrator build/bin/orchestrator]
+      [--set KEY=VALUE]... [--objective gait|box|both] [--box-scenario SCENARIO] [--gait GAIT] [--pieces-weight 1]
+      [--seeds 1,2,3,4,5] [--gens 12] [--pop 10] [--sigma 0.12] [--rng 1] [--orchestrator build/bin/orchestrator]
 
 Each --range K=LO:HI:START is searched between LO and HI from START. A (mu/mu, lambda) strategy (mu = pop / 2,
 log weights, the step shrinking by 7 % a generation) runs each candidate in-process over the seeds (the landing
 phases) and scores it by the mean over seeds of its shortfalls against the targets: 5 for a fall; otherwise
 2 (speed short of --speed + 0.02) / --speed, (65 mm - the lowest foot's median clearance) / 60 mm, twice each
-foot's duty outside 0.47-0.73, stance pieces above 1 (times --pieces-weight), (|heading change| - 0.12) / 0.15 (each counted where
-positive), and with --gait G 10 x (the largest circular distance of the relative phases to G's - 0.08).
+foot's duty outside 0.47-0.73, stance pieces above 1 (times --pieces-weight), (|heading change| - 0.12) / 0.15
+(each counted where positive), and with --gait G 10 x (the largest circular distance of the relative phases to
+G's - 0.08).
 With --objective box the scenario has a box (terrain.obstacle) and a seed scores 0 if the trunk crossed it
 without a fall, else 1 plus the share of the way to the crossing target not covered (the obstacle section of
 summary.json). With --objective both, each seed's score is the gait's on --scenario plus the box's on
---box-scenario, the same settings in both (a gait that walks the flat and climbs). Writes OUT_DIR/log.jsonl (one line per candidate: score, settings, per-seed figures) and prints the
-best candidate each generation. The margins inside the targets keep the search off their edges.
+--box-scenario, the same settings in both (a gait that walks the flat and climbs). Writes OUT_DIR/log.jsonl (one
+line per candidate: score, settings, per-seed figures) and prints the best candidate each generation. The margins
+inside the targets keep the search off their edges.
 """
 import argparse
 import json

@@ -1,15 +1,20 @@
-// The body under an imposed rhythm (docs/locomotion.md), shortened: scenarios/trot_imposed.yaml for 24 s (20 s
-// after the drop) in-process, over three seeds (three landing phases), must trot: at least 0.35 m/s over the
-// last 10 s, every foot's median swing clearance at least 60 mm, at most one split stance in ten strides (mean
-// stance pieces per stride <= 1.1; the target is one), a duty factor in 0.45-0.75, the heading within 0.15 rad
-// over the last 10 s, no fall. A change to the body, the joint map or the
-// circuits that breaks the trot fails here; research/locomotion.py measures the full 40 s, 10-seed table.
+// The body under an imposed rhythm (docs/locomotion.md), shortened: scenarios/trot_imposed.yaml and
+// walk_imposed.yaml for 24 s (20 s after the drop) in-process, over three seeds (three landing phases), must trot
+// at least 0.35 m/s and walk at least 0.25 m/s over the last 10 s, in their own footfall patterns (each mean
+// relative phase near the gait's), every foot's median swing clearance at least 60 mm, few split stances (mean stance pieces
+// per stride <= 1.1 for the trot and 1.2 for the walk; the target is one), a duty factor in 0.45-0.75, the heading
+// within 0.15 rad over the last 10 s, no fall. A change to the body, the joint map or the circuits that
+// breaks either gait fails here; research/locomotion.py measures the full 40 s, 10-seed table.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
 #include "analysis/json.hpp"
+#include "common/gait_patterns.hpp"
+#include "common/legs.hpp"
 #include "system_helpers.hpp"
 
 namespace neuroloco {
@@ -18,31 +23,61 @@ namespace {
 using analysis::Json;
 using namespace neuroloco_test;
 
-TEST(Locomotion, ImposedTrotIsFastHighSteppingAndStraightOverThreeLandingPhases) {
+struct GaitLimits {
+  double min_speed;        // m/s over the last 10 s
+  GaitName footfalls;      // the gait whose footfall pattern the run shows
+  double footfall_tol;     // cycles: the largest distance of the run's relative phases to that pattern's
+  double max_pieces;       // mean stance pieces per stride, per leg (the target is 1)
+};
+
+// One imposed gait over three landing phases, 20 s after the drop: no fall, its speed, every foot's median
+// clearance at least 60 mm, its stance pieces, a duty factor in 0.45-0.75, the heading within 0.15 rad, and its
+// footfall pattern.
+void expect_imposed_gait(const std::string& scenario, const GaitLimits& lim) {
   for (int seed : {1, 2, 3}) {
-    const std::string dir = fresh_dir("trot_imposed_" + std::to_string(seed));
+    const std::string dir = fresh_dir(scenario + "_" + std::to_string(seed));
     std::string log;
-    ASSERT_EQ(run({kBin + "/orchestrator", "run", kSrc + "/scenarios/trot_imposed.yaml", "--mode", "inprocess", "--out",
-                   dir, "--no-figures", "--set", "duration=24", "--set", "seed=" + std::to_string(seed), "--set",
-                   "plant.noise.seed=" + std::to_string(seed)},
+    ASSERT_EQ(run({kBin + "/orchestrator", "run", kSrc + "/scenarios/" + scenario + ".yaml", "--mode", "inprocess",
+                   "--out", dir, "--no-figures", "--set", "duration=24", "--set", "seed=" + std::to_string(seed),
+                   "--set", "plant.noise.seed=" + std::to_string(seed)},
                   &log),
               0)
         << log;
     const Json s = Json::parse(slurp(dir + "/summary.json"));
     const Json& lo = s.at("locomotion");
-    std::cout << "seed " << seed << ": " << lo.at("speed_mps").as_number() << " m/s, heading change "
-              << lo.at("heading_change_rad").as_number() << " rad\n";
+    std::cout << scenario << " seed " << seed << ": " << lo.at("speed_mps").as_number() << " m/s, heading change "
+              << lo.at("heading_change_rad").as_number() << " rad, footfalls nearest "
+              << s.at("gait").at("nearest").at("name").as_string() << "\n";
+    const std::array<double, 3>& want = gait_pattern(lim.footfalls).phase;
+    for (int i = 0; i < 3; ++i) {
+      const char* leg = kLegNames[static_cast<std::size_t>(i + 1)];
+      const double lag = s.at("gait").at("relative_phase").at(leg).at("mean").as_number();
+      const double d = std::fmod(std::abs(lag - want[static_cast<std::size_t>(i)]), 1.0);
+      EXPECT_LE(std::min(d, 1.0 - d), lim.footfall_tol) << leg << " lags RF by " << lag << ", seed " << seed;
+    }
     EXPECT_FALSE(s.at("stability").at("fell").as_bool()) << "seed " << seed;
-    EXPECT_GE(lo.at("speed_mps").as_number(), 0.35) << "seed " << seed;
+    EXPECT_GE(lo.at("speed_mps").as_number(), lim.min_speed) << "seed " << seed;
     EXPECT_LE(std::abs(lo.at("heading_change_rad").as_number()), 0.15) << "seed " << seed;
     for (const char* leg : {"RF", "RH", "LF", "LH"}) {
       EXPECT_GE(lo.at("swing_clearance_m").at(leg).as_number(), 0.06) << leg << " seed " << seed;
-      EXPECT_LE(lo.at("stance_pieces_per_stride").at(leg).as_number(), 1.1) << leg << " seed " << seed;
+      EXPECT_LE(lo.at("stance_pieces_per_stride").at(leg).as_number(), lim.max_pieces) << leg << " seed " << seed;
       const double duty = lo.at("duty_factor").at(leg).as_number();
       EXPECT_GE(duty, 0.45) << leg << " seed " << seed;
       EXPECT_LE(duty, 0.75) << leg << " seed " << seed;
     }
   }
+}
+
+// The two feet of each of the trot's diagonal pairs land 0.12-0.18 cycle apart (docs/locomotion.md), beyond the
+// analysis's 0.1 for a named gait: its footfalls are held within 0.2 cycle of the trot's.
+TEST(Locomotion, ImposedTrotIsFastHighSteppingAndStraightOverThreeLandingPhases) {
+  expect_imposed_gait("trot_imposed", {0.35, GaitName::Trot, 0.2, 1.1});
+}
+
+// The walk's fore feet lose the ground for 50 ms late in a stance in 6-17 % of their strides (docs/locomotion.md):
+// its stance pieces are held at 1.2, not at the target's 1.
+TEST(Locomotion, ImposedWalkIsADiagonalSequenceWalkHighSteppingAndStraightOverThreeLandingPhases) {
+  expect_imposed_gait("walk_imposed", {0.25, GaitName::DiagonalSequenceWalk, 0.1, 1.2});
 }
 
 }  // namespace
