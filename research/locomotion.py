@@ -122,9 +122,9 @@ def fmt(v, f="{:.2f}"):
 # ---------------------------------------------------------------- the measurements
 
 GAITS = [("trot", "scenarios/trot_imposed.yaml"), ("walk", "scenarios/walk_imposed.yaml")]
-# The footfall pattern each imposed gait shows (relative phases: lags behind RF of RH, LF, LH,
-# common/gait_patterns.cpp), and the analysis's gait_match_tol for a named gait (docs/analysis.md).
-FOOTFALLS = {"trot": (0.5, 0.5, 0.0), "walk": (0.25, 0.5, 0.75)}
+# The footfall pattern each imposed gait shows (a name of summary.json's gait.distance), and the analysis's
+# gait_match_tol for a named gait (docs/analysis.md).
+FOOTFALLS = {"trot": "trot", "walk": "diagonal_sequence_walk"}
 GAIT_MATCH_TOL = 0.10
 
 
@@ -135,8 +135,7 @@ def nearest(s):
 
 def footfall_distance(s, gait):
     """The largest circular distance (cycles) of a run's mean relative phases to the gait's pattern (nan: none)."""
-    d = [abs(x - w) % 1.0 for x, w in zip(footfall_lags(s), FOOTFALLS[gait])]
-    return max(min(x, 1.0 - x) for x in d)
+    return num((((s or {}).get("gait") or {}).get("distance") or {}).get(FOOTFALLS[gait]))
 
 
 def footfall_lags(s):

@@ -18,8 +18,8 @@ const char* to_string(GaitName name) {
   return "irregular";
 }
 
-const std::array<GaitPattern, 6>& gait_patterns() {
-  static const std::array<GaitPattern, 6> p = {{
+const std::array<GaitPattern, kGaitPatternCount>& gait_patterns() {
+  static const std::array<GaitPattern, kGaitPatternCount> p = {{
       {GaitName::Trot, {0.5, 0.5, 0.0}},    // diagonal pairs in phase, lateral pairs in anti-phase
       {GaitName::Pace, {0.0, 0.5, 0.5}},    // lateral pairs in phase
       {GaitName::Bound, {0.5, 0.0, 0.5}},   // fore pair and hind pair each in phase, fore/hind anti-phase

@@ -41,22 +41,18 @@ def figures(summary):
     clear = [x if x is not None else 0.0 for x in lo["swing_clearance_m"].values()]
     duty = [x if x is not None else 1.0 for x in lo["duty_factor"].values()]
     pieces = [x if x is not None else 3.0 for x in lo["stance_pieces_per_stride"].values()]
-    phases = {leg: p["mean"] for leg, p in summary["gait"]["relative_phase"].items() if p["mean"] is not None}
     return dict(v=lo["speed_mps"], h=abs(lo["heading_change_rad"]), cl=min(clear), dmin=min(duty), dmax=max(duty),
-                pc=max(pieces), phases=phases)
+                pc=max(pieces), gait_distance=summary["gait"]["distance"])
 
 
-# Relative phases (lags behind RF of RH, LF, LH) of the gaits --gait can name (common/gait_patterns.cpp).
-GAIT_PHASES = {"trot": (0.5, 0.5, 0.0), "diagonal_sequence_walk": (0.25, 0.5, 0.75),
-               "lateral_sequence_walk": (0.75, 0.5, 0.25)}
+# The named gaits --gait can name (summary.json's gait.distance).
+GAITS = ("trot", "pace", "bound", "pronk", "lateral_sequence_walk", "diagonal_sequence_walk")
 
 
 def gait_distance(f, gait):
-    """The largest circular distance of the run's mean relative phases to the named gait's (1 if one is missing)."""
-    want = dict(zip(("RH", "LF", "LH"), GAIT_PHASES[gait]))
-    if set(f["phases"]) != set(want):
-        return 1.0
-    return max(min(abs(f["phases"][k] - w) % 1.0, 1.0 - abs(f["phases"][k] - w) % 1.0) for k, w in want.items())
+    """The largest circular distance of the run's mean relative phases to the named gait's (1 if it has none)."""
+    d = f["gait_distance"].get(gait)
+    return 1.0 if d is None else d
 
 
 def box_figures(summary):
@@ -153,7 +149,7 @@ def main():
     ap.add_argument("--speed", type=float, default=0.25, help="the speed target of --objective gait, m/s")
     ap.add_argument("--pieces-weight", type=float, default=1.0,
                     help="the weight of the stance pieces above 1 in the gait's score")
-    ap.add_argument("--gait", choices=sorted(GAIT_PHASES),
+    ap.add_argument("--gait", choices=GAITS,
                     help="the gait's footfalls must be this one: 10 times each relative phase's circular distance "
                          "to it beyond 0.08 cycle is added to the score")
     ap.add_argument("--range", action="append", default=[], metavar="KEY=LO:HI:START")

@@ -115,11 +115,24 @@ TEST_P(OnsetJitter, ConvergesOnlyWhenTheSpreadIsBelowTheThreshold) {
 
 INSTANTIATE_TEST_SUITE_P(Amplitudes, OnsetJitter, ::testing::Values(0.0, 0.01, 0.03, 0.05, 0.15, 0.2));
 
+// ... and its distance to every pattern: 0.125 cycle to both neighbours, the largest of its three legs' to each other
+// (pace: RH 0.375 from 0, LH 0.375 from 0.5; pronk: LH 0.125 from 0 but LF 0.5 from 0).
 TEST(GaitAnalysis, ARegularGaitBetweenPatternsIsIrregularButReportsItsNearest) {
   const GaitSummary s = analyze_gait(gait_with_offsets(0.375, 0.5, 0.875));  // halfway trot / DS walk
   ASSERT_TRUE(s.convergence.converged);
   EXPECT_EQ(s.gait.name, GaitName::Irregular);
   EXPECT_NEAR(s.gait.distance, 0.125, 0.01);
+  const std::array<std::pair<GaitName, double>, 6> expected{{{GaitName::Trot, 0.125},
+                                                             {GaitName::DiagonalSequenceWalk, 0.125},
+                                                             {GaitName::Pace, 0.375},
+                                                             {GaitName::Bound, 0.5},
+                                                             {GaitName::Pronk, 0.5},
+                                                             {GaitName::LateralSequenceWalk, 0.375}}};
+  for (const auto& [name, d] : expected)
+    for (std::size_t i = 0; i < gait_patterns().size(); ++i)
+      if (gait_patterns()[i].name == name) {
+        EXPECT_NEAR(s.gait.distances[i], d, 0.01) << to_string(name);
+      }
 }
 
 TEST(GaitAnalysis, ScatteredOnsetsNeverConvergeAndAreIrregular) {

@@ -1,20 +1,17 @@
 // The body under an imposed rhythm (docs/locomotion.md), shortened: scenarios/trot_imposed.yaml and
 // walk_imposed.yaml for 24 s (20 s after the drop) in-process, over three seeds (three landing phases), must trot
-// at least 0.35 m/s and walk at least 0.25 m/s over the last 10 s, in their own footfall patterns (each mean
-// relative phase near the gait's), every foot's median swing clearance at least 60 mm, few split stances (mean stance pieces
+// at least 0.35 m/s and walk at least 0.25 m/s over the last 10 s, in their own footfall patterns (the mean
+// relative phases near the gait's), every foot's median swing clearance at least 60 mm, few split stances (mean stance pieces
 // per stride <= 1.1 for the trot and 1.2 for the walk; the target is one), a duty factor in 0.45-0.75, the heading
 // within 0.15 rad over the last 10 s, no fall. A change to the body, the joint map or the circuits that
 // breaks either gait fails here; research/locomotion.py measures the full 40 s, 10-seed table.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <array>
 #include <cmath>
 #include <string>
 
 #include "analysis/json.hpp"
 #include "common/gait_patterns.hpp"
-#include "common/legs.hpp"
 #include "system_helpers.hpp"
 
 namespace neuroloco {
@@ -26,7 +23,7 @@ using namespace neuroloco_test;
 struct GaitLimits {
   double min_speed;        // m/s over the last 10 s
   GaitName footfalls;      // the gait whose footfall pattern the run shows
-  double footfall_tol;     // cycles: the largest distance of the run's relative phases to that pattern's
+  double footfall_tol;     // cycles: the run's largest distance to that pattern (summary.json's gait.distance)
   double max_pieces;       // mean stance pieces per stride, per leg (the target is 1)
 };
 
@@ -48,13 +45,8 @@ void expect_imposed_gait(const std::string& scenario, const GaitLimits& lim) {
     std::cout << scenario << " seed " << seed << ": " << lo.at("speed_mps").as_number() << " m/s, heading change "
               << lo.at("heading_change_rad").as_number() << " rad, footfalls nearest "
               << s.at("gait").at("nearest").at("name").as_string() << "\n";
-    const std::array<double, 3>& want = gait_pattern(lim.footfalls).phase;
-    for (int i = 0; i < 3; ++i) {
-      const char* leg = kLegNames[static_cast<std::size_t>(i + 1)];
-      const double lag = s.at("gait").at("relative_phase").at(leg).at("mean").as_number();
-      const double d = std::fmod(std::abs(lag - want[static_cast<std::size_t>(i)]), 1.0);
-      EXPECT_LE(std::min(d, 1.0 - d), lim.footfall_tol) << leg << " lags RF by " << lag << ", seed " << seed;
-    }
+    EXPECT_LE(s.at("gait").at("distance").at(to_string(lim.footfalls)).as_number(), lim.footfall_tol)
+        << "seed " << seed;
     EXPECT_FALSE(s.at("stability").at("fell").as_bool()) << "seed " << seed;
     EXPECT_GE(lo.at("speed_mps").as_number(), lim.min_speed) << "seed " << seed;
     EXPECT_LE(std::abs(lo.at("heading_change_rad").as_number()), 0.15) << "seed " << seed;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 
 namespace neuroloco {
 
@@ -16,7 +17,8 @@ struct GaitPattern {
 // trot (0.5, 0.5, 0), pace (0, 0.5, 0.5), bound (0.5, 0, 0.5), pronk (0, 0, 0),
 // lateral sequence walk (0.75, 0.5, 0.25): each hind leg's onset leads its ipsilateral fore's by 0.25 cycle;
 // diagonal sequence walk (0.25, 0.5, 0.75): each hind leg's onset follows its ipsilateral fore's by 0.25 cycle.
-const std::array<GaitPattern, 6>& gait_patterns();
+constexpr std::size_t kGaitPatternCount = 6;  // every name but Irregular
+const std::array<GaitPattern, kGaitPatternCount>& gait_patterns();
 // The pattern of a named gait (Irregular has none: throws std::out_of_range).
 const GaitPattern& gait_pattern(GaitName name);
 

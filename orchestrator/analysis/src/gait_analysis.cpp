@@ -180,9 +180,11 @@ GaitMatch classify_gait(const std::array<double, 3>& phase, double tol) {
   GaitMatch m;
   for (double p : phase)
     if (!std::isfinite(p)) return m;
-  for (const auto& pat : gait_patterns()) {
+  for (std::size_t i = 0; i < gait_patterns().size(); ++i) {
+    const GaitPattern& pat = gait_patterns()[i];
     double d = 0;
     for (std::size_t k = 0; k < 3; ++k) d = std::max(d, circular_distance(phase[k], pat.phase[k]));
+    m.distances[i] = d;
     if (!(d >= m.distance)) {  // also takes the first (distance NaN)
       m.distance = d;
       m.nearest = pat.name;

@@ -100,6 +100,10 @@ Json summary_to_json(const GaitSummary& s) {
   nearest.set("name", std::isfinite(s.gait.distance) ? Json(to_string(s.gait.nearest)) : Json());
   nearest.set("distance", s.gait.distance);
   gait.set("nearest", nearest);
+  Json distance = Json::object();
+  for (std::size_t i = 0; i < gait_patterns().size(); ++i)
+    distance.set(to_string(gait_patterns()[i].name), s.gait.distances[i]);
+  gait.set("distance", distance);
   gait.set("stride_s", per_leg([&](std::size_t l) { return Json(s.legs[l].stride_s); }));
   gait.set("duty_factor", per_leg([&](std::size_t l) { return Json(s.legs[l].duty_factor); }));
   gait.set("swing_clearance_m", per_leg([&](std::size_t l) { return Json(s.legs[l].swing_clearance_m); }));

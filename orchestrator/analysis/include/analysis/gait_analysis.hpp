@@ -94,10 +94,13 @@ using neuroloco::GaitName;
 using neuroloco::GaitPattern;
 using neuroloco::gait_patterns;
 using neuroloco::to_string;
+static_assert(neuroloco::kGaitPatternCount == 6, "GaitMatch::distances lists one NaN per pattern");
 struct GaitMatch {
   GaitName name = GaitName::Irregular;     // the match within tol, or Irregular
   GaitName nearest = GaitName::Irregular;  // the nearest pattern whatever the distance
   double distance = kNaN;                  // max over the three legs of the circular distance to `nearest`
+  // the same distance to each of gait_patterns(), in its order
+  std::array<double, neuroloco::kGaitPatternCount> distances{kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
 };
 GaitMatch classify_gait(const std::array<double, 3>& phase, double tol);
 

@@ -4,6 +4,7 @@
 // Layout (NaN figures print as null; legs always RF, RH, LF, LH; phases in cycles, angles in rad):
 //   gait: {relative_phase: {RH: {mean, std, n}, LF: .., LH: ..}, converged, convergence_time_s (after the drop),
 //          convergence_window: {start_s, end_s}, first_stable_window_end_s, name, nearest: {name, distance},
+//          distance: {trot, pace, bound, pronk, lateral_sequence_walk, diagonal_sequence_walk},
 //          stride_s: {RF..}, duty_factor: {RF..}, swing_clearance_m: {RF..}, stance_pieces_per_stride: {RF..},
 //          strides_in_window: {RF..}, contact_flickers_ignored: {RF..},
 //          phase_differences: {LF_RF, LH_RH, RH_after_RF, LH_after_LF}, checks: {stable, converged_in_time,
