@@ -91,6 +91,10 @@ def loco(s):
     return s.get("locomotion", {}) if s else {}
 
 
+def gait_section(s):
+    return s.get("gait", {}) if s else {}
+
+
 def legs(s, key):
     return [num(loco(s).get(key, {}).get(leg)) for leg in LEGS]
 
@@ -130,18 +134,18 @@ GAIT_MATCH_TOL = 0.10
 
 def nearest(s):
     """The analysis's nearest named gait of a run, or None."""
-    return (((s or {}).get("gait") or {}).get("nearest") or {}).get("name")
+    return gait_section(s).get("nearest", {}).get("name")
 
 
 def footfall_distance(s, gait):
     """The largest circular distance (cycles) of a run's mean relative phases to the gait's pattern (nan: none)."""
-    return num((((s or {}).get("gait") or {}).get("distance") or {}).get(FOOTFALLS[gait]))
+    return num(gait_section(s).get("distance", {}).get(FOOTFALLS[gait]))
 
 
 def footfall_lags(s):
     """The mean relative phases (lags behind RF of RH, LF, LH, cycles) of a run, nan where missing."""
-    rp = ((s or {}).get("gait") or {}).get("relative_phase") or {}
-    return [num((rp.get(leg) or {}).get("mean")) for leg in ("RH", "LF", "LH")]
+    rp = gait_section(s).get("relative_phase", {})
+    return [num(rp.get(leg, {}).get("mean")) for leg in ("RH", "LF", "LH")]
 
 
 def measure_gaits(runner, seeds, halved):
@@ -249,8 +253,8 @@ def measure_obstacle(runner, seeds):
 # ---------------------------------------------------------------- tables
 
 def gait_table(rows, halved):
-    head = ["gait (10 s window, 40 s after the drop)", "footfalls: largest distance to the gait's, cycle", "speed m/s", "min clearance mm", "duty", "stance pieces",
-            "abs heading change rad", "cost of transport (runs without a fall)", "falls in 40 s / 60 s"]
+    head = ["gait (10 s window, 40 s after the drop)", "footfalls: largest distance to the gait's, cycle", "speed m/s",
+            "min clearance mm", "duty", "stance pieces", "abs heading change rad", "cost of transport (runs without a fall)", "falls in 40 s / 60 s"]
     if halved:
         head.append("step halved: speed / stride change")
     out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
@@ -273,8 +277,9 @@ def gait_table(rows, halved):
 
 
 def detail_table(detail):
-    out = ["| gait | seed | footfalls: RH/LF/LH after RF, cycle (the analysis's nearest gait) | speed m/s | clearance mm RF/RH/LF/LH | duty RF/RH/LF/LH | pieces RF/RH/LF/LH | "
-           "heading rad | lateral drift m | cost of transport | fell |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    out = ["| gait | seed | footfalls: RH/LF/LH after RF, cycle (the analysis's nearest gait) | speed m/s | "
+           "clearance mm RF/RH/LF/LH | duty RF/RH/LF/LH | pieces RF/RH/LF/LH | heading rad | lateral drift m | "
+           "cost of transport | fell |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for g, s, r in detail:
         lo = loco(r)
         lags = "-" if fell(r) else f"{'/'.join(fmt(x) for x in footfall_lags(r))} ({nearest(r)})"

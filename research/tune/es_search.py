@@ -75,9 +75,10 @@ def box_shortfall(f):
 def shortfall(f, speed, pieces_weight=1.0, gait=None):
     if f is None:
         return 5.0
-    return ((10 * max(0.0, gait_distance(f, gait) - 0.08) if gait else 0.0) + 2 * max(0.0, speed + 0.02 - f["v"]) / speed + max(0.0, 0.065 - f["cl"]) / 0.06
-            + 2 * (max(0.0, 0.47 - f["dmin"]) + max(0.0, f["dmax"] - 0.73)) + pieces_weight * max(0.0, f["pc"] - 1.0)
-            + max(0.0, f["h"] - 0.12) / 0.15)
+    footfalls = 10 * max(0.0, gait_distance(f, gait) - 0.08) if gait else 0.0
+    return (footfalls + 2 * max(0.0, speed + 0.02 - f["v"]) / speed + max(0.0, 0.065 - f["cl"]) / 0.06
+            + 2 * (max(0.0, 0.47 - f["dmin"]) + max(0.0, f["dmax"] - 0.73))
+            + pieces_weight * max(0.0, f["pc"] - 1.0) + max(0.0, f["h"] - 0.12) / 0.15)
 
 
 class Search:
