@@ -56,6 +56,8 @@ void LegCircuit::reset() {
   ramp_steps_ = 0;
   in_contact_ = holding_ = false;
   knee_hold_ = -1.0;
+  stumble_ = 0;
+  stumbles_ = 0;
 }
 
 // The lab's pre-processing neuron (sunzhon/dfrl, neuralpreprocessing.cpp: NP, setUp(20.0, 7.2, -6.0)): a logistic
@@ -161,6 +163,17 @@ LegOutput LegCircuit::step(const LegInput& in) {
     knee_hold_ = mn_.knee_cpg();
   }
   out.q_cmd = map_to_joints(map_, out.mn, mn_.knee_cpg(), holding_ ? knee_hold_ : -1.0);
+  // The stumble reflex (not in the paper): a contact while the leg swings sets the stumble neuron to 1, which
+  // then decays; it flexes the knee and swings hip2 in proportion, lifting the foot over what it met.
+  if (p_.stumble_knee != 0 || p_.stumble_hip2 != 0) {
+    const bool swinging = mn_.knee_cpg() > map_.knee_floor + p_.stumble_swing_margin;
+    const bool stumble =
+        in.phase == RunPhase::kRunning && swinging && std::isfinite(in.force) && in.force > p_.stumble_force;
+    stumble_ = stumble ? 1.0 : p_.stumble_retention * stumble_;
+    if (stumble) ++stumbles_;
+    out.q_cmd[1] += p_.stumble_hip2 * stumble_;
+    out.q_cmd[2] += p_.stumble_knee * stumble_;
+  }
   out.o1 = cpg_.o1();
   out.o2 = cpg_.o2();
   out.pcpg1 = pcpg_.out1();

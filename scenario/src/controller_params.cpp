@@ -84,6 +84,17 @@ const ParamTable<ControllerParams>& controller_param_table() {
            "not in the paper: a foot that lands while its knee is still extending holds the knee's CPG part at its "
            "value at the touchdown (F rising through reset_force) until the CPG's next flexion passes it, so an "
            "early landing, on a step, does not push the trunk up; each leg from its own force"},
+          {"stumble_knee", &P::stumble_knee, 0.0, 0.0, 1.5, "rad",
+           "not in the paper: the stumble reflex's knee flexion when it fires (0 with stumble_hip2 0: no stumble "
+           "reflex); a foot that meets something while it swings is lifted over it"},
+          {"stumble_hip2", &P::stumble_hip2, 0.0, -1.0, 1.0, "rad", "the stumble reflex's hip2 swing (+ forward) when it fires"},
+          {"stumble_force", &P::stumble_force, 20.0, 0.0, 1000.0, "N",
+           "the stumble reflex fires when the foot's 3-D contact force exceeds this while the leg swings"},
+          {"stumble_swing_margin", &P::stumble_swing_margin, 0.1, 0.0, 2.0, "1",
+           "the leg swings, for the stumble reflex, while the knee neuron's CPG part is above the knee floor by this "
+           "(without a knee floor, -1, while it is above -1 + this)"},
+          {"stumble_retention", &P::stumble_retention, 0.85, 0.0, 0.999, "1",
+           "the stumble neuron's retention per tick after it fired (0.85: 1/e in 0.1 s at 60 Hz)"},
       },
       [](const P& p) {
         // Eq. 5 requires a slow learner that retains more and learns less than the fast one.

@@ -507,5 +507,71 @@ TEST(TouchdownHold, AnEarlyLandingKeepsTheKneeUntilTheCpgFlexesItAgain) {
   for (n = 0; n < 60; ++n) ASSERT_EQ(hold.step(in).q_cmd, plain.step(in).q_cmd) << "after the hold, tick " << n;
 }
 
+// The stumble reflex (not in the paper): a contact while the leg swings (the knee neuron's CPG part above the knee
+// floor by the margin) adds stumble_knee of knee flexion and stumble_hip2 of hip2 at once, which then decay by the
+// retention per tick; the circuit itself is unchanged. A contact in stance, a held leg and an unloaded one are the
+// plain leg, set point for set point.
+TEST(StumbleReflex, AContactInSwingLiftsTheFootAndThenDecays) {
+  JointMap map = kMap;
+  map.knee_floor = 0.0;  // the knee's lower half of its cycle is the stance
+  ControllerParams p = kP;
+  p.stumble_knee = 0.5;
+  p.stumble_hip2 = 0.1;
+  p.stumble_force = 20;
+  p.stumble_swing_margin = 0.01;
+  p.stumble_retention = 0.8;
+  LegCircuit st(p, map), plain(kP, map), ref(kP, map);
+  LegInput held = loaded(400, 400);
+  held.phase = RunPhase::kHeld;
+  for (int n = 0; n < 60; ++n) {
+    ASSERT_EQ(st.step(held).q_cmd, plain.step(held).q_cmd) << "held, tick " << n;
+    ref.step(held);
+  }
+  // The plain leg's knee, tick by tick (the 3-D force does not enter the paper's circuit).
+  const double floor_q = map.knee_offset + map.knee_gain * map.knee_floor;
+  LegInput in = loaded(0, 0);
+  std::vector<double> knee;
+  for (int n = 0; n < 300; ++n) knee.push_back(ref.step(in).q_cmd[kKnee]);
+  LegOutput a, b;
+  int stance_contacts = 0;
+  double hi = floor_q;
+  for (int n = 0; n < 300; ++n) {
+    // A foot force of 200 N while the knee is at its floor (stance) does not fire the reflex.
+    const bool stance = knee[n] <= floor_q + 1e-12;
+    in.force = stance ? 200 : 0;
+    stance_contacts += stance;
+    a = st.step(in), b = plain.step(in);
+    ASSERT_EQ(a.q_cmd, b.q_cmd) << "tick " << n;
+    hi = std::max(hi, b.q_cmd[kKnee]);
+  }
+  ASSERT_GT(stance_contacts, 50);
+  EXPECT_EQ(st.stumbles(), 0u);
+  // On to the middle of a swing's flexion, beyond the margin above the floor.
+  const double swing_q = 0.5 * (floor_q + hi);
+  ASSERT_GT(swing_q, floor_q + map.knee_gain * p.stumble_swing_margin);
+  in.force = 0;
+  for (int n = 0; n < 200 && b.q_cmd[kKnee] < swing_q; ++n) a = st.step(in), b = plain.step(in);
+  ASSERT_GE(b.q_cmd[kKnee], swing_q);
+  ASSERT_EQ(a.q_cmd, b.q_cmd);
+
+  // The stumble: 30 N of foot force (above stumble_force) for one tick, then none.
+  in.force = 30;
+  a = st.step(in), b = plain.step(in);
+  EXPECT_EQ(st.stumbles(), 1u);
+  EXPECT_NEAR(a.q_cmd[kKnee] - b.q_cmd[kKnee], 0.5, 1e-12);
+  EXPECT_NEAR(a.q_cmd[kHip2] - b.q_cmd[kHip2], 0.1, 1e-12);
+  EXPECT_EQ(a.q_cmd[kHip1], b.q_cmd[kHip1]);
+  in.force = 0;
+  double s = 1.0;
+  for (int n = 0; n < 20; ++n) {
+    a = st.step(in), b = plain.step(in);
+    s *= 0.8;
+    EXPECT_NEAR(a.q_cmd[kKnee] - b.q_cmd[kKnee], 0.5 * s, 1e-12) << "decaying, tick " << n;
+    EXPECT_NEAR(a.q_cmd[kHip2] - b.q_cmd[kHip2], 0.1 * s, 1e-12);
+    EXPECT_EQ(a.o1, b.o1) << "the circuit itself is unchanged";
+  }
+  EXPECT_EQ(st.stumbles(), 1u);
+}
+
 }  // namespace
 }  // namespace neuroloco

@@ -59,6 +59,7 @@ class LegCircuit {
   void reset();
 
   const ControllerParams& params() const { return p_; }
+  std::uint32_t stumbles() const { return stumbles_; }  // ticks on which the stumble reflex fired
 
   enum class Feedback { kPaper, kLabCode, kPhaseReset, kTegotae };  // controller.feedback
 
@@ -86,6 +87,8 @@ class LegCircuit {
   bool in_contact_ = false;   // the foot is down (F above reset_force since it rose through it)
   bool holding_ = false;      // touchdown_hold: the knee's CPG part is held at knee_hold_ until it flexes past it
   double knee_hold_ = -1.0;
+  double stumble_ = 0;         // the stumble neuron: 1 on a stumble, then decaying by stumble_retention per tick
+  std::uint32_t stumbles_ = 0; // ticks on which the stumble reflex fired
 };
 
 }  // namespace neuroloco

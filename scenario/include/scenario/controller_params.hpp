@@ -64,6 +64,12 @@ struct ControllerParams {
   // value at the touchdown (the low-passed vertical force rising through reset_force) until the CPG's next
   // flexion passes it. Within one leg, from its own sensor.
   bool touchdown_hold;
+  // Not in the paper: a stumble (elevator) reflex. A leg whose foot meets something while it swings (its 3-D foot
+  // force above stumble_force while the knee neuron's CPG part is above the knee floor by stumble_swing_margin)
+  // flexes its knee by stumble_knee and swings its hip2 by stumble_hip2 (rad), scaled by a stumble neuron s that
+  // is set to 1 by the stumble and otherwise decays, s <- stumble_retention s. Within one leg, from its own
+  // sensor. stumble_knee = stumble_hip2 = 0: off (the default).
+  double stumble_knee, stumble_hip2, stumble_force, stumble_swing_margin, stumble_retention;
   double fixed_gamma;
 };
 
