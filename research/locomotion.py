@@ -13,9 +13,11 @@ plant.noise.seed=N. It measures:
   - drop:     the paper's controller from its in-phase start (scenarios/flat.yaml): a fall, or rearing or
               rolling past 0.5 rad, in the first 5 s after the drop;
   - obstacle: the imposed walk onto a box of 50, 92 and 120 mm (scenarios/obstacle_imposed.yaml), with and
-              without the attitude reflexes (reflex.enabled=false), each seed; and the imposed trot
+              without the attitude reflexes (reflex.enabled=false), each seed; the same walk with the stumble
+              reflex added (scenarios/obstacle_imposed_stumble.yaml; not in the paper); and the imposed trot
               (scenarios/obstacle_trot_imposed.yaml) onto the 50 and 92 mm boxes, for comparison. Each row gives
-              the hind knees' share of their stance time at the torque limit (the largest of a run's stages).
+              how many runs climbed (the hind hips got past the near face) and the hind knees' share of their
+              stance time at the torque limit (the largest of a run's stages).
 Writes OUT_DIR/locomotion.md (the tables; with --doc, also between the markers of that file) and OUT_DIR/runs/
 (one run directory per run; a run whose summary.json exists is reused, so a second call only re-tabulates).
 Progress goes to stderr. About 3 minutes on two cores with 10 seeds.
@@ -212,8 +214,11 @@ def measure_drop(runner, seeds):
 
 
 # The box under the imposed walk (the target), and under the imposed trot for comparison.
-BOX_SCENARIO = {"walk": "scenarios/obstacle_imposed.yaml", "trot": "scenarios/obstacle_trot_imposed.yaml"}
+# "walk, stumble reflex" is the imposed walk with the stumble reflex (not in the paper) added.
+BOX_SCENARIO = {"walk": "scenarios/obstacle_imposed.yaml", "walk, stumble reflex": "scenarios/obstacle_imposed_stumble.yaml",
+                "trot": "scenarios/obstacle_trot_imposed.yaml"}
 BOX_CASES = ([("walk", h, rf) for h in HEIGHTS_MM for rf in (True, False)]
+             + [("walk, stumble reflex", h, True) for h in HEIGHTS_MM] + [("walk, stumble reflex", 92, False)]
              + [("trot", h, rf) for h in (50, 92) for rf in (True, False)])
 
 
@@ -225,6 +230,10 @@ def hind_knee_limited(ob):
     return max(shares) if shares else float("nan")
 
 
+def box_run_name(gait, h, reflex, seed):
+    return f"box{h}_{gait.replace(', ', '_').replace(' ', '_')}_{'reflex' if reflex else 'none'}_s{seed}"
+
+
 def measure_obstacle(runner, seeds):
     specs = []
     for g, h, rf in BOX_CASES:
@@ -232,18 +241,21 @@ def measure_obstacle(runner, seeds):
             sets = [f"terrain.obstacle.height={h / 1000:.3f}"]
             if not rf:
                 sets.append("reflex.enabled=false")
-            specs.append((f"box{h}_{g}_{'reflex' if rf else 'none'}_s{s}", BOX_SCENARIO[g], s, sets))
+            specs.append((box_run_name(g, h, rf, s), BOX_SCENARIO[g], s, sets))
     res = runner.run_all(specs)
     rows = []
     for g, h, rf in BOX_CASES:
-        runs = [res[f"box{h}_{g}_{'reflex' if rf else 'none'}_s{s}"] for s in seeds]
+        runs = [res[box_run_name(g, h, rf, s)] for s in seeds]
         ob = [(r or {}).get("obstacle") or {} for r in runs]
         crossed = sum(bool(o.get("crossed")) for o in ob)
         times = [num(o.get("cross_after_drop_s")) for o in ob if o.get("crossed")]
         xmax = [num(o.get("x_max")) for o in ob]
         pitch = [max((num(st.get("pitch_max_abs")) for st in o.get("stages", [])), default=float("nan"))
                  for o in ob]
-        rows.append({"gait": g, "h": h, "reflex": rf, "n": len(seeds), "crossed": crossed, "times": times,
+        # Climbed: the hind hips got past the box's near face (the analysis's climb stage reached its end).
+        climbed = sum(any(st.get("name") == "climb" and st.get("reached") for st in o.get("stages", [])) for o in ob)
+        rows.append({"gait": g, "h": h, "reflex": rf, "n": len(seeds), "crossed": crossed, "climbed": climbed,
+                     "times": times,
                      "falls": sum(fell(r) for r in runs), "xmax": xmax, "pitch": pitch,
                      "knee_limited": [hind_knee_limited(o) for o in ob],
                      "around": sum(bool(o.get("went_around")) for o in ob)})
@@ -306,15 +318,15 @@ def drop_table(rows):
 
 
 def obstacle_table(rows):
-    out = ["| imposed gait | box | reflexes | crossed | time after the drop s | falls | went around | furthest x m | "
-           "max abs pitch rad | hind knee at its torque limit, % of stance |",
-           "|---|---|---|---|---|---|---|---|---|---|"]
+    out = ["| imposed gait | box | reflexes | climbed (hind hips past the near face) | crossed | time after the drop s "
+           "| falls | went around | furthest x m | max abs pitch rad | hind knee at its torque limit, % of stance |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         target = ""
         if r["gait"] == "walk" and r["h"] == 92 and r["reflex"]:
             ok = r["crossed"] >= CROSS_TARGET * r["n"] / 10 and r["falls"] == 0
             target = f" (>= {CROSS_TARGET} of 10: {mark(ok)})"
-        out.append(f"| {r['gait']} | {r['h']} mm | {'on' if r['reflex'] else 'off'} | "
+        out.append(f"| {r['gait']} | {r['h']} mm | {'on' if r['reflex'] else 'off'} | {r['climbed']} of {r['n']} | "
                    f"{r['crossed']} of {r['n']}{target} | "
                    f"{rng(r['times'], '{:.1f}')} | {r['falls']} | {r['around']} | {rng(r['xmax'])} | "
                    f"{rng(r['pitch'])} | {rng([x * 100 for x in r['knee_limited']], '{:.0f}')} |")
@@ -348,7 +360,7 @@ def main():
     if "drop" in only:
         md += ["### The drop, with the paper's controller", ""] + drop_table(measure_drop(runner, seeds)) + [""]
     if "obstacle" in only:
-        md += ["### The box (scenarios/obstacle_imposed.yaml, obstacle_trot_imposed.yaml)", ""]
+        md += ["### The box (scenarios/obstacle_imposed.yaml, obstacle_imposed_stumble.yaml, obstacle_trot_imposed.yaml)", ""]
         md += obstacle_table(measure_obstacle(runner, seeds)) + [""]
     text = "\n".join(md)
     path = os.path.join(a.out, "locomotion.md")

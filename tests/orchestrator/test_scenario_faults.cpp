@@ -103,6 +103,24 @@ TEST(ScenarioModes, ImposedScenariosNameTheirGaitAndRefuseAStartWithout) {
   EXPECT_THROW(Scenario::load(kFlat, {"controller.mode=fixed"}), ParamError);
 }
 
+// The stumble reflex's box scenario is the imposed walk's box scenario with the stumble reflex on, and nothing else.
+TEST(ScenarioModes, TheStumbleBoxScenarioDiffersFromTheWalksOnlyByTheStumbleReflex) {
+  const std::string dir = std::string(NEUROLOCO_SOURCE_DIR) + "/scenarios/";
+  const Scenario base = Scenario::load(dir + "obstacle_imposed.yaml");
+  Scenario st = Scenario::load(dir + "obstacle_imposed_stumble.yaml");
+  EXPECT_EQ(base.controller.stumble_knee, 0.0);
+  EXPECT_EQ(base.controller.stumble_hip2, 0.0);
+  EXPECT_GT(st.controller.stumble_knee, 0.0);
+  ASSERT_NE(st.to_yaml(), base.to_yaml());
+  st.run.name = base.run.name;
+  st.controller.stumble_knee = base.controller.stumble_knee;
+  st.controller.stumble_hip2 = base.controller.stumble_hip2;
+  st.controller.stumble_force = base.controller.stumble_force;
+  st.controller.stumble_swing_margin = base.controller.stumble_swing_margin;
+  st.controller.stumble_retention = base.controller.stumble_retention;
+  EXPECT_EQ(st.to_yaml(), base.to_yaml());
+}
+
 
 // The `analysis:` section is the analysis's: the scenario keeps it (a file's section under `--set analysis.KEY`)
 // and writes it back to scenario.yaml, where the analysis reads it.
