@@ -72,5 +72,51 @@ TEST(Locomotion, ImposedWalkIsADiagonalSequenceWalkHighSteppingAndStraightOverTh
   expect_imposed_gait("walk_imposed", {0.25, GaitName::DiagonalSequenceWalk, 0.1, 1.2});
 }
 
+// The stumble reflex (not in the paper; scenarios/obstacle_imposed_stumble.yaml): the imposed walk's hind feet meet
+// the 92 mm box's face while they swing, and without it the walk does not get up (0 of 30 seeds in
+// docs/locomotion.md); with it a foot that meets the face lifts itself (11 of 30 got up). Over seeds 1-10 (16 s
+// after the drop: every climb there ends within 7 s of it) the walk without it climbs in at most 1, with it in at
+// least 3 (4 measured). On flat ground the reflex never fires: the walk's run with it is the run without it.
+TEST(Locomotion, TheStumbleReflexGetsTheWalkUpTheBoxWhoseFaceItsHindFeetMeetAndNeverFiresOnTheFlat) {
+  auto climbed = [](const std::string& scenario, int seed) {
+    const std::string dir = fresh_dir(scenario + "_" + std::to_string(seed));
+    std::string log;
+    EXPECT_EQ(run({kBin + "/orchestrator", "run", kSrc + "/scenarios/" + scenario + ".yaml", "--mode", "inprocess",
+                   "--out", dir, "--no-figures", "--set", "duration=20", "--set", "seed=" + std::to_string(seed),
+                   "--set", "plant.noise.seed=" + std::to_string(seed)},
+                  &log),
+              0)
+        << log;
+    const Json s = Json::parse(slurp(dir + "/summary.json"));
+    const Json& stages = s.at("obstacle").at("stages");
+    for (std::size_t i = 0; i < stages.size(); ++i)
+      if (stages.at(i).at("name").as_string() == "climb") return stages.at(i).at("reached").as_bool();
+    return false;
+  };
+  int plain = 0, stumble = 0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    plain += climbed("obstacle_imposed", seed);
+    stumble += climbed("obstacle_imposed_stumble", seed);
+  }
+  std::cout << "92 mm box, seeds 1-10: climbed " << plain << " without the stumble reflex, " << stumble << " with it\n";
+  EXPECT_LE(plain, 1);
+  EXPECT_GE(stumble, 3);
+
+  std::string telemetry[2];
+  for (int on = 0; on < 2; ++on) {
+    const std::string dir = fresh_dir("walk_stumble_" + std::to_string(on));
+    std::string log;
+    ASSERT_EQ(run({kBin + "/orchestrator", "run", kSrc + "/scenarios/walk_imposed.yaml", "--mode", "inprocess",
+                   "--out", dir, "--no-figures", "--set", "duration=24", "--set",
+                   std::string("controller.stumble_knee=") + (on ? "0.6" : "0")},
+                  &log),
+              0)
+        << log;
+    telemetry[on] = slurp(dir + "/telemetry.csv");
+  }
+  ASSERT_FALSE(telemetry[0].empty());
+  EXPECT_TRUE(telemetry[0] == telemetry[1]) << "the stumble reflex fired on flat ground";
+}
+
 }  // namespace
 }  // namespace neuroloco
