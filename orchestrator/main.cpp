@@ -84,6 +84,7 @@ struct RunOptions {
   bool report = true;
   bool attach = false;
   bool quiet = false;  // no headline (benchmarks print their own)
+  bool print_scenario = false;  // print the resolved scenario and run nothing
   double discovery_timeout = 20.0;
 };
 
@@ -94,6 +95,10 @@ int run_command(const RunOptions& o) {
   try {
     s = Scenario::load(o.scenario, sets);
     analysis_options(s);  // the analysis's own section, checked before any process starts
+    if (o.print_scenario) {
+      std::cout << s.to_yaml();
+      return 0;
+    }
     // The robot as the simulator will build it: a malformed URDF, one without the legs' joints and feet, or plant
     // parameters that cannot hold together are refused here, not by the simulator once its peers have started.
     const sim::Plant plant(s.run.robot, s.plant, s.terrain, s.run.control_rate, s.run.hold_until);
@@ -364,6 +369,9 @@ int main(int argc, char** argv) {
   run->add_option("--discovery-timeout", o.discovery_timeout, "seconds to wait for every process to be discovered")
       ->check(CLI::Range(1.0, 600.0));
   run->add_flag("!--no-figures", o.report, "do not draw the figures");
+  run->add_flag("--print-scenario", o.print_scenario,
+                "print the scenario as the run would resolve it (every default filled in, the robot's parameter "
+                "file and the --set overrides applied: the run directory's scenario.yaml) and run nothing");
   int rt_priority = 0;
   const auto add_rt_priority = [&](CLI::App* sub) {
     sub->add_option("--rt-priority", rt_priority,

@@ -9,8 +9,8 @@ A sweep file names a base scenario, a mode, the keys to vary (a grid, or `sample
 optional named `cases` (each its own overrides), the seeds (each sets seed and plant.noise.seed) and fixed
 overrides (`set`). Each run is one task running `orchestrator run BASE --mode M --out DIR/runs/<label> --set ...`
 in a temporary folder renamed into place once done, so that a killed worker leaves no half run that looks complete.
-A run already complete (its summary.json says completed, and it was made from the request it is asked for) is
-skipped; a failed run is tried once more, then recorded as failed with its log. The table is DIR/results.csv (one
+A run already complete (its summary.json says completed, and it was made from the request it is asked for: the
+same base, mode and overrides, resolving to the same scenario, robot and build, each by its SHA-256) is skipped; a failed run is tried once more, then recorded as failed with its log. The table is DIR/results.csv (one
 row per run: its label, status, the resolved value of every key set, the summary.json figures flattened, its folder and log)
 and a figure DIR/sweep.png for one or two varied keys. Exit status: 0, 1 if a run failed, 2 for a bad sweep file.
 """
@@ -128,11 +128,43 @@ def plan(s):
     return runs
 
 
-def request(s, run):
-    """What a run directory is made from; a run is reused only if it was made from this."""
-    with open(s["base"], "rb") as f:
-        digest = hashlib.sha256(f.read()).hexdigest()
-    return {"base": s["base"], "base_sha256": digest, "mode": s["mode"], "set": run["sets"]}
+def sha256_of(path):
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def build_sha256(orchestrator):
+    """The build a run is made with: the SHA-256 of every program in the orchestrator's folder (the orchestrator,
+    and the processes it starts in a DDS run), so that a rebuilt program reruns the runs made with the old one."""
+    h = hashlib.sha256()
+    folder = os.path.dirname(orchestrator)
+    for name in sorted(os.listdir(folder)):
+        path = os.path.join(folder, name)
+        if os.path.isfile(path) and os.access(path, os.X_OK):
+            h.update(name.encode() + b"\0" + sha256_of(path).encode() + b"\0")
+    return h.hexdigest()
+
+
+def resolve(s, run, orchestrator):
+    """The run's scenario as the orchestrator resolves it (`orchestrator run --print-scenario`): the files its base
+    names in turn and the robot's parameter file included; None if it refuses it (the run then fails, with its log,
+    as every run that cannot complete does)."""
+    argv = [orchestrator, "run", s["base"], "--mode", s["mode"], "--print-scenario"]
+    for kv in run["sets"]:
+        argv += ["--set", kv]
+    p = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True, stdin=subprocess.DEVNULL)
+    return p.stdout if p.returncode == 0 else None
+
+
+def request(s, run, orchestrator, build):
+    """What a run directory is made from; a run is reused only if it was made from this: the base, the mode and the
+    overrides as asked, the scenario they resolve to and the robot's URDF (each by its SHA-256), and the build."""
+    resolved = resolve(s, run, orchestrator)
+    robot = (yaml.safe_load(resolved) or {}).get("robot") if resolved else None
+    robot_path = os.path.join(ROOT, robot) if robot else ""
+    return {"base": s["base"], "base_sha256": sha256_of(s["base"]), "mode": s["mode"], "set": run["sets"],
+            "scenario_sha256": hashlib.sha256(resolved.encode()).hexdigest() if resolved else None,
+            "robot_sha256": sha256_of(robot_path) if os.path.isfile(robot_path) else None, "build_sha256": build}
 
 
 def read_json(path):
@@ -212,15 +244,15 @@ def lookup(tree, key):
     return tree
 
 
-def table(out, s, runs):
-    """results.csv: one row per run; returns the rows."""
+def table(out, s, runs, requests):
+    """results.csv: one row per run (requests: each run's, by label); returns the rows."""
     rows, figure_keys = [], {}
     # The columns of the keys set: the varied ones, the seeds, then the fixed ones.
     set_keys = dict.fromkeys([k for r in runs for k in r["vary"]] + (["seed", "plant.noise.seed"] if s.get("seeds")
                                                                      else []))
     for run in runs:
         d = os.path.join(out, "runs", run["label"])
-        ok = complete(d, request(s, run))
+        ok = complete(d, requests[run["label"]])
         try:
             with open(os.path.join(d, "scenario.yaml")) as f:
                 resolved = yaml.safe_load(f) or {}
@@ -384,7 +416,12 @@ def main():
     out = os.path.abspath(a.out or os.path.join("runs", "sweep-" + name))
     os.makedirs(os.path.join(out, "runs"), exist_ok=True)
     orch = os.path.abspath(a.orchestrator)
-    tasks = [{"label": r["label"], "dir": os.path.join(out, "runs", r["label"]), "request": request(s, r),
+    if not os.access(orch, os.X_OK):
+        print(f"sweep: no orchestrator at {orch} (build first: bash scripts/build.sh)", file=sys.stderr)
+        return 2
+    build = build_sha256(orch)
+    requests = {r["label"]: request(s, r, orch, build) for r in runs}
+    tasks = [{"label": r["label"], "dir": os.path.join(out, "runs", r["label"]), "request": requests[r["label"]],
               "orchestrator": orch} for r in runs]
     todo = [t for t in tasks if not complete(t["dir"], t["request"])]
     progress = Progress(len(tasks), len(tasks) - len(todo))
@@ -395,7 +432,7 @@ def main():
     for stale in os.listdir(os.path.join(out, "runs")):  # a killed worker's folder: no task runs any more
         if stale.startswith(".") and stale.endswith(".tmp"):
             shutil.rmtree(os.path.join(out, "runs", stale), ignore_errors=True)
-    rows = table(out, s, runs)
+    rows = table(out, s, runs, requests)
     figure = draw(out, s, runs, rows)
     failed = [r for r in rows if r["status"] != "ok"]
     ran = sum(1 for r in results if r["ran"])

@@ -5,7 +5,8 @@ Usage: test_sweep.py --orchestrator build/bin/orchestrator --work DIR CASE
   Table         an 8-run sweep on a 2-worker LocalCluster: results.csv holds, row for row, the summary.json figures
                 of the same 8 runs made one after the other by `orchestrator run`
   Resume        (after Table) a second invocation runs nothing and leaves the table as it was; a grid grown by
-                one value runs only the new points
+                one value runs only the new points; another build reruns every run, and so does a change in a file
+                the base names as its own base
   WorkerKilled  a worker of the cluster (--scheduler) killed once a task has started: every run completes
   FailedRun     a run that cannot complete is tried twice, recorded as failed with its log, and the sweep goes on
   Sample        `sample` draws n seeded points within the ranges, which the runs resolve as drawn
@@ -118,6 +119,42 @@ def resume(a):
              "--out", out])
     check(p.returncode == 0 and "12 runs: 4 ran, 8 already complete, 0 failed" in p.stdout, "only the new points ran")
     check(len(rows(out)) == 12, "12 rows")
+    # Another build (here the same programs with one byte added to the orchestrator): every run is made again.
+    bin2 = os.path.join(a.work, "bin2")
+    shutil.rmtree(bin2, ignore_errors=True)
+    shutil.copytree(os.path.dirname(os.path.abspath(a.orchestrator)), bin2)
+    with open(os.path.join(bin2, "orchestrator"), "ab") as f:
+        f.write(b"\0")
+    p = run([os.path.join(bin2, "orchestrator"), "sweep", os.path.join(a.work, "table.yaml"), "--workers", "2",
+             "--out", out])
+    check(p.returncode == 0 and "8 runs: 8 ran, 0 already complete, 0 failed" in p.stdout,
+          "a changed build reruns every run")
+    check(open(os.path.join(out, "results.csv")).read().count("\n") == before.count("\n"), "the same rows")
+    # A file the base names as its own base changes: the runs it resolves differently are made again.
+    chain = os.path.join(a.work, "chain")
+    shutil.rmtree(chain, ignore_errors=True)
+    os.makedirs(chain)
+    mid, top = os.path.join(chain, "mid.yaml"), os.path.join(chain, "top.yaml")
+    with open(mid, "w") as f:
+        f.write(f"base: {os.path.join(ROOT, 'scenarios', 'flat.yaml')}\ncontroller:\n  MI: 0.09\n")
+    with open(top, "w") as f:
+        f.write("base: mid.yaml\nname: chain\n")
+    chain_yaml = os.path.join(chain, "chain.yaml")
+    with open(chain_yaml, "w") as f:
+        json.dump({"base": top, "mode": "inprocess", "seeds": SEEDS, "set": FIXED}, f)
+    chain_out = os.path.join(chain, "out")
+    sweep_chain = [a.orchestrator, "sweep", chain_yaml, "--workers", "2", "--out", chain_out]
+    p = run(sweep_chain)
+    check(p.returncode == 0 and "2 runs: 2 ran" in p.stdout, "the chained sweep ran")
+    p = run(sweep_chain)
+    check(p.returncode == 0 and "2 runs: 0 ran, 2 already complete" in p.stdout, "and then nothing")
+    with open(mid, "w") as f:
+        f.write(f"base: {os.path.join(ROOT, 'scenarios', 'flat.yaml')}\ncontroller:\n  MI: 0.1\n")
+    p = run(sweep_chain)
+    check(p.returncode == 0 and "2 runs: 2 ran, 0 already complete" in p.stdout,
+          "a change in the base's own base reruns its runs")
+    made = [os.path.join(chain_out, "runs", d, "scenario.yaml") for d in os.listdir(os.path.join(chain_out, "runs"))]
+    check(len(made) == 2 and all("MI: 0.1\n" in open(m).read() for m in made), "made with the changed file")
 
 
 def worker_killed(a):
