@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "analysis/json.hpp"
 #include "common/gait_patterns.hpp"
@@ -27,19 +28,29 @@ struct GaitLimits {
   double max_pieces;       // mean stance pieces per stride, per leg (the target is 1)
 };
 
+// One in-process run of scenarios/<scenario>.yaml with a seed (seed and plant.noise.seed) and more overrides; its
+// run directory, or "" (and a failure) if it did not run.
+std::string run_inprocess(const std::string& scenario, const std::string& tag, int seed,
+                          const std::vector<std::string>& sets) {
+  const std::string dir = fresh_dir(scenario + "_" + tag + std::to_string(seed));
+  std::vector<std::string> argv = {kBin + "/orchestrator", "run", kSrc + "/scenarios/" + scenario + ".yaml",
+                                   "--mode", "inprocess", "--out", dir, "--no-figures",
+                                   "--set", "seed=" + std::to_string(seed),
+                                   "--set", "plant.noise.seed=" + std::to_string(seed)};
+  for (const auto& kv : sets) argv.insert(argv.end(), {"--set", kv});
+  std::string log;
+  const int rc = run(argv, &log);
+  EXPECT_EQ(rc, 0) << log;
+  return rc == 0 ? dir : "";
+}
+
 // One imposed gait over three landing phases, 20 s after the drop: no fall, its speed, every foot's median
 // clearance at least 60 mm, its stance pieces, a duty factor in 0.45-0.75, the heading within 0.15 rad, and its
 // footfall pattern.
 void expect_imposed_gait(const std::string& scenario, const GaitLimits& lim) {
   for (int seed : {1, 2, 3}) {
-    const std::string dir = fresh_dir(scenario + "_" + std::to_string(seed));
-    std::string log;
-    ASSERT_EQ(run({kBin + "/orchestrator", "run", kSrc + "/scenarios/" + scenario + ".yaml", "--mode", "inprocess",
-                   "--out", dir, "--no-figures", "--set", "duration=24", "--set", "seed=" + std::to_string(seed),
-                   "--set", "plant.noise.seed=" + std::to_string(seed)},
-                  &log),
-              0)
-        << log;
+    const std::string dir = run_inprocess(scenario, "", seed, {"duration=24"});
+    ASSERT_FALSE(dir.empty());
     const Json s = Json::parse(slurp(dir + "/summary.json"));
     const Json& lo = s.at("locomotion");
     std::cout << scenario << " seed " << seed << ": " << lo.at("speed_mps").as_number() << " m/s, heading change "
@@ -79,14 +90,8 @@ TEST(Locomotion, ImposedWalkIsADiagonalSequenceWalkHighSteppingAndStraightOverTh
 // least 3 (4 measured). On flat ground the reflex never fires: the walk's run with it is the run without it.
 TEST(Locomotion, TheStumbleReflexGetsTheWalkUpTheBoxWhoseFaceItsHindFeetMeetAndNeverFiresOnTheFlat) {
   auto climbed = [](const std::string& scenario, int seed) {
-    const std::string dir = fresh_dir(scenario + "_" + std::to_string(seed));
-    std::string log;
-    EXPECT_EQ(run({kBin + "/orchestrator", "run", kSrc + "/scenarios/" + scenario + ".yaml", "--mode", "inprocess",
-                   "--out", dir, "--no-figures", "--set", "duration=20", "--set", "seed=" + std::to_string(seed),
-                   "--set", "plant.noise.seed=" + std::to_string(seed)},
-                  &log),
-              0)
-        << log;
+    const std::string dir = run_inprocess(scenario, "", seed, {"duration=20"});
+    if (dir.empty()) return false;
     const Json s = Json::parse(slurp(dir + "/summary.json"));
     const Json& stages = s.at("obstacle").at("stages");
     for (std::size_t i = 0; i < stages.size(); ++i)
@@ -104,14 +109,9 @@ TEST(Locomotion, TheStumbleReflexGetsTheWalkUpTheBoxWhoseFaceItsHindFeetMeetAndN
 
   std::string telemetry[2];
   for (int on = 0; on < 2; ++on) {
-    const std::string dir = fresh_dir("walk_stumble_" + std::to_string(on));
-    std::string log;
-    ASSERT_EQ(run({kBin + "/orchestrator", "run", kSrc + "/scenarios/walk_imposed.yaml", "--mode", "inprocess",
-                   "--out", dir, "--no-figures", "--set", "duration=24", "--set",
-                   std::string("controller.stumble_knee=") + (on ? "0.6" : "0")},
-                  &log),
-              0)
-        << log;
+    const std::string dir = run_inprocess("walk_imposed", on ? "stumble" : "plain", 1,
+                                          {"duration=24", std::string("controller.stumble_knee=") + (on ? "0.6" : "0")});
+    ASSERT_FALSE(dir.empty());
     telemetry[on] = slurp(dir + "/telemetry.csv");
   }
   ASSERT_FALSE(telemetry[0].empty());
