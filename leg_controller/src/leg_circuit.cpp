@@ -108,9 +108,9 @@ LegOutput LegCircuit::step(const LegInput& in) {
   // Discrete-time network: each layer's outputs at n+1 come from the outputs of the layer below at n, so the
   // layers are updated from the last one back to the first.
   mn_.step(vrn_hip2_.output(), vrn_knee_.output(), rfx_hip2, rfx_knee);  // Eq. 3
-  // The imposed mode's start from standing: v held at 0 until the drop, then raised over start_ramp_steps.
+  // The start from standing (either mode): v held at 0 until the drop, then raised over start_ramp_steps.
   double v = p_.v;
-  if (imposed_ && p_.start_ramp_steps > 0) {
+  if (p_.start_ramp_steps > 0) {
     if (in.phase == RunPhase::kRunning && ramp_steps_ < p_.start_ramp_steps) ++ramp_steps_;
     v *= ramp_steps_ / p_.start_ramp_steps;
   }

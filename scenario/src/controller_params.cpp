@@ -77,9 +77,9 @@ const ParamTable<ControllerParams>& controller_param_table() {
            "(cpg_start) is then walked, not scrambled by the landing, when the feedback comes on (0: the paper's)"},
           {"fixed_gamma", &P::fixed_gamma, 0.15, 0.0, 2.0, "1", "gamma1 when learning is off"},
           {"start_ramp_steps", &P::start_ramp_steps, 0, 0, 1e6, "ticks",
-           "imposed mode only: the robot stands while held (v = 0) and after the drop the VRN input rises linearly "
-           "from 0 to v over this many ticks, so the gait starts from standing (0: v throughout, legs swinging in "
-           "the air while held)"},
+           "the robot stands while held (v = 0) and after the drop the VRN input rises linearly from 0 to v over "
+           "this many ticks, so the gait starts from standing (0: v throughout, legs swinging in the air while "
+           "held: the paper's)"},
           {"touchdown_hold", &P::touchdown_hold, 0, 0, 1, "bool",
            "not in the paper: a foot that lands while its knee is still extending holds the knee's CPG part at its "
            "value at the touchdown (F rising through reset_force) until the CPG's next flexion passes it, so an "

@@ -93,9 +93,12 @@ TEST(LegCircuit, ImposedModeIgnoresTheGroundForceAfterTheDrop) {
 
 // The imposed mode's start ramp: while held the legs stand still (v = 0), and after the drop the joint swing
 // grows over start_ramp_steps ticks to the full stride of a circuit without the ramp.
-TEST(LegCircuit, ImposedStartRampStandsWhileHeldThenGrowsToTheFullStride) {
+// In either mode (the paper's too: its feedback is nothing without a load).
+TEST(LegCircuit, StartRampStandsWhileHeldThenGrowsToTheFullStride) {
+  for (const char* mode : {"imposed", "paper"}) {
+  SCOPED_TRACE(mode);
   ControllerParams p = kP;
-  p.mode = "imposed";
+  p.mode = mode;
   ControllerParams ramped = p;
   ramped.start_ramp_steps = 60;
   LegCircuit full(p, kMap), ramp(ramped, kMap);
@@ -127,6 +130,7 @@ TEST(LegCircuit, ImposedStartRampStandsWhileHeldThenGrowsToTheFullStride) {
   EXPECT_GT(after, 0.1);
   EXPECT_NEAR(after, reference, 1e-6);
   EXPECT_LT(early, 0.5 * after);
+  }
 }
 
 // While held, no feedback reaches the CPG and nothing is learned, whatever the foot feels.

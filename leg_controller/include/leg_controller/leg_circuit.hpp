@@ -83,7 +83,7 @@ class LegCircuit {
   double F_ = 0, lab_lp_ = 0, lab_np_ = 0;
   std::uint32_t rejected_ = 0;
   double running_steps_ = 0;  // ticks since the drop, counted up to walk_in_steps
-  double ramp_steps_ = 0;     // ticks since the drop, counted up to start_ramp_steps (imposed mode)
+  double ramp_steps_ = 0;     // ticks since the drop, counted up to start_ramp_steps
   bool in_contact_ = false;   // the foot is down (F above reset_force since it rose through it)
   bool holding_ = false;      // touchdown_hold: the knee's CPG part is held at knee_hold_ until it flexes past it
   double knee_hold_ = -1.0;

@@ -59,7 +59,7 @@ struct ControllerParams {
   double gamma_min;      // lower clamp on gamma1 (our addition: a negative gain reverses the feedback)
   bool learning;         // false: use fixed_gamma instead of the learner (for comparison runs)
   double walk_in_steps;  // control ticks after the drop with the feedback and the learner off (experiments)
-  double start_ramp_steps;  // imposed mode: ticks after the drop over which v rises from 0 (0: v throughout)
+  double start_ramp_steps;  // ticks after the drop over which v rises from 0 (0: v throughout)
   // Not in the paper: a leg whose foot lands while its knee is still extending keeps the knee's CPG part at its
   // value at the touchdown (the low-passed vertical force rising through reset_force) until the CPG's next
   // flexion passes it. Within one leg, from its own sensor.
