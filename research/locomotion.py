@@ -333,17 +333,24 @@ def obstacle_table(rows):
     return out
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+def arguments(tool, doc, more=None):
+    """The research scripts' common arguments: OUT, --seeds, --jobs, --orchestrator, --doc (and `more`'s)."""
+    ap = argparse.ArgumentParser(description=doc.split("\n")[0])
     ap.add_argument("out")
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--orchestrator", default=os.path.join(REPO, "build", "bin", "orchestrator"))
-    ap.add_argument("--only", default="gaits,halved,drop,obstacle")
     ap.add_argument("--doc", help="also write the tables between the markers of this markdown file")
+    if more:
+        more(ap)
     a = ap.parse_args()
     if not os.access(a.orchestrator, os.X_OK):
-        sys.exit(f"locomotion: no orchestrator at {a.orchestrator} (build first: bash scripts/build.sh)")
+        sys.exit(f"{tool}: no orchestrator at {a.orchestrator} (build first: bash scripts/build.sh)")
+    return a
+
+
+def main():
+    a = arguments("locomotion", __doc__, lambda ap: ap.add_argument("--only", default="gaits,halved,drop,obstacle"))
     only = set(a.only.split(","))
     unknown = only - {"gaits", "halved", "drop", "obstacle"}
     if unknown:
@@ -362,21 +369,25 @@ def main():
     if "obstacle" in only:
         md += ["### The box (scenarios/obstacle_imposed.yaml, obstacle_imposed_stumble.yaml, obstacle_trot_imposed.yaml)", ""]
         md += obstacle_table(measure_obstacle(runner, seeds)) + [""]
-    text = "\n".join(md)
-    path = os.path.join(a.out, "locomotion.md")
+    publish("locomotion", "\n".join(md), os.path.join(a.out, "locomotion.md"), a.doc, BEGIN, END)
+
+
+def publish(tool, text, path, doc, begin, end):
+    """Writes `text` to `path`, prints it, and with `doc` also puts it between the markers begin ... end there."""
     with open(path, "w") as f:
         f.write(text + "\n")
     print(text)
-    if a.doc:
-        with open(a.doc) as f:
-            doc = f.read()
-        if BEGIN not in doc or END not in doc:
-            sys.exit(f"locomotion: {a.doc} lacks the markers {BEGIN} ... {END}")
-        head, rest = doc.split(BEGIN, 1)
-        _, tail = rest.split(END, 1)
-        with open(a.doc, "w") as f:
-            f.write(head + BEGIN + "\n" + text + "\n" + END + tail)
-        print(f"locomotion: wrote the tables into {a.doc}", file=sys.stderr)
+    if not doc:
+        return
+    with open(doc) as f:
+        whole = f.read()
+    if begin not in whole or end not in whole:
+        sys.exit(f"{tool}: {doc} lacks the markers {begin} ... {end}")
+    head, rest = whole.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    with open(doc, "w") as f:
+        f.write(head + begin + "\n" + text + "\n" + end + tail)
+    print(f"{tool}: wrote the tables into {doc}", file=sys.stderr)
 
 
 if __name__ == "__main__":
