@@ -1,5 +1,7 @@
 #include "scenario/controller_params.hpp"
 
+#include "common/legs.hpp"
+
 namespace neuroloco {
 
 const ParamTable<ControllerParams>& controller_param_table() {
@@ -161,7 +163,7 @@ const ParamTable<JointMap>& joint_map_param_table() {
 
 JointMap joint_map_for_leg(const JointMap& m, int leg) {
   JointMap r = m;
-  if (is_hind_leg(leg)) {
+  if (is_hind(leg)) {
     r.hip1_offset += m.hind_hip1_shift;
     r.hip2_offset += m.hind_hip2_shift;
     r.hip2_gain += m.hind_hip2_gain_delta;

@@ -93,8 +93,6 @@ struct JointMap {
   double hind_knee_floor_delta; // added to knee_floor on the hind legs (a floor of -1, off, stays off)
 };
 
-inline bool is_hind_leg(int leg) { return leg == 1 || leg == 3; }  // RH, LH in the order RF, RH, LF, LH
-
 // The map one leg uses: for a hind leg the hind_* values added, for a fore leg the shared values; the hind_*
 // fields of the result are 0.
 JointMap joint_map_for_leg(const JointMap& m, int leg);
