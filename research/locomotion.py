@@ -19,7 +19,8 @@ plant.noise.seed=N. It measures:
               how many runs climbed (the hind hips got past the near face) and the hind knees' share of their
               stance time at the torque limit (the largest of a run's stages).
 Writes OUT_DIR/locomotion.md (the tables; with --doc, also between the markers of that file) and OUT_DIR/runs/
-(one run directory per run; a run whose summary.json exists is reused, so a second call only re-tabulates).
+(one run directory per run; a run made by the same command and build is reused, so a second call only
+re-tabulates).
 Progress goes to stderr. About 3 minutes on two cores with 10 seeds.
 """
 import argparse
@@ -34,6 +35,7 @@ from concurrent.futures import ThreadPoolExecutor
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(REPO, "tools"))
+from sweep import build_sha256, read_json  # noqa: E402  (runs reused as a sweep reuses them)
 from telemetry import LEGS  # noqa: E402  (the project's one leg order)
 BEGIN, END = "<!-- research/locomotion.py: begin -->", "<!-- research/locomotion.py: end -->"
 
@@ -48,8 +50,13 @@ CROSS_TARGET = 8           # of 10 seeds, 92 mm, with the reflexes
 
 
 class Runner:
+    """In-process runs in parallel under OUT/runs/<name>. A run is reused only if it was made by the same command
+    with the same build (its request.json), so that a name reused for other settings, or a rebuilt program, makes
+    the run again."""
+
     def __init__(self, out, orchestrator, jobs):
         self.out, self.orch, self.jobs = out, orchestrator, jobs
+        self.build = build_sha256(orchestrator)
         self.done = 0
         self.total = 0
 
@@ -65,22 +72,24 @@ class Runner:
         name, scenario, seed, sets = spec
         d = os.path.join(self.out, "runs", name)
         summary = os.path.join(d, "summary.json")
-        if not os.path.exists(summary):
+        cmd = [self.orch, "run", os.path.join(REPO, scenario), "--mode", "inprocess", "--no-figures",
+               "--out", d, "--set", f"seed={seed}", "--set", f"plant.noise.seed={seed}"]
+        for s in sets:
+            cmd += ["--set", s]
+        request = {"cmd": cmd, "build_sha256": self.build}
+        request_path = os.path.join(d, "request.json")
+        if not (os.path.exists(summary) and read_json(request_path) == request):
             if os.path.exists(d):
                 subprocess.run(["rm", "-rf", d], check=True)
-            cmd = [self.orch, "run", os.path.join(REPO, scenario), "--mode", "inprocess", "--no-figures",
-                   "--out", d, "--set", f"seed={seed}", "--set", f"plant.noise.seed={seed}"]
-            for s in sets:
-                cmd += ["--set", s]
             p = subprocess.run(cmd, capture_output=True, text=True)
             if p.returncode != 0:
                 print(f"\nlocomotion: {name} failed: {p.stderr.strip()[-300:]}", file=sys.stderr)
+            elif os.path.exists(summary):
+                with open(request_path, "w") as f:
+                    json.dump(request, f, indent=1)
         self.done += 1
         print(f"\rlocomotion: {self.done}/{self.total} runs", end="", file=sys.stderr, flush=True)
-        if not os.path.exists(summary):
-            return None
-        with open(summary) as f:
-            return json.load(f)
+        return read_json(summary)
 
 
 # ---------------------------------------------------------------- figures of one run

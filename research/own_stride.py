@@ -10,10 +10,9 @@ grown over 2 s after the drop, controller.start_ramp_steps 120, or over 5 s, 300
 seven times the load-cell noise; and the trot's from standing and random CPG phases. Each 24-s run (20 s after the drop) gives
 whether and when it fell, and how, and the phase difference between the left and the right leg of the fore pair
 and of the hind pair (each CPG's phase atan2(-o2, o1), in cycles) 0.5 s before the fall, or at the end.
-Writes OUT_DIR/own_stride.md (with --doc, also between the markers of that file) and OUT_DIR/runs/ (a run whose
-summary.json exists is reused). About 20 s on two cores with 10 seeds.
+Writes OUT_DIR/own_stride.md (with --doc, also between the markers of that file) and OUT_DIR/runs/ (a run made by
+the same command and build is reused). About 20 s on two cores with 10 seeds.
 """
-import hashlib
 import math
 import os
 import sys
@@ -63,17 +62,17 @@ def rng(xs, fmt="{:.2f}"):
 def main():
     a = arguments("own_stride", __doc__)
     seeds = list(range(1, a.seeds + 1))
-    # A run is named by what it is made from, so that a reused run is always the arm's.
-    name_of = lambda sets, s: hashlib.sha256(" ".join(sets).encode()).hexdigest()[:12] + f"_s{s}"
-    specs = [(name_of(sets, s), "scenarios/flat.yaml", s, ["duration=24"] + sets) for _, sets in ARMS for s in seeds]
+    name_of = lambda k, s: f"arm{k}_s{s}"
+    specs = [(name_of(k, s), "scenarios/flat.yaml", s, ["duration=24"] + sets)
+             for k, (_, sets) in enumerate(ARMS) for s in seeds]
     res = Runner(a.out, a.orchestrator, a.jobs).run_all(specs)
     rows = ["| settings (the imposed gait's CPG and VRNs), start | falls, s after the drop | left-right phase "
             "difference 0.5 s before the fall: fore pair / hind pair, cycles | within 0.1 cycle: fore / hind | "
             "how it fell |", "|---|---|---|---|---|"]
-    for name, sets in ARMS:
+    for k, (name, _) in enumerate(ARMS):
         falls, after, fore, hind, causes = 0, [], [], [], {}
         for s in seeds:
-            run = name_of(sets, s)
+            run = name_of(k, s)
             summary = res[run]
             if summary is None:
                 sys.exit(f"own_stride: run {run} failed (see {a.out}/runs)")
