@@ -10,9 +10,10 @@ optional named `cases` (each its own overrides), the seeds (each sets seed and p
 overrides (`set`). Each run is one task running `orchestrator run BASE --mode M --out DIR/runs/<label> --set ...`
 in a temporary folder renamed into place once done, so that a killed worker leaves no half run that looks complete.
 A run already complete (its summary.json says completed, and it was made from the request it is asked for: the
-same base, mode and overrides, resolving to the same scenario, robot and build, each by its SHA-256) is skipped; a failed run is tried once more, then recorded as failed with its log. The table is DIR/results.csv (one
-row per run: its label, status, the resolved value of every key set, the summary.json figures flattened, its folder and log)
-and a figure DIR/sweep.png for one or two varied keys. Exit status: 0, 1 if a run failed, 2 for a bad sweep file.
+same base, mode and overrides, resolving to the same scenario, robot and build, each by its SHA-256) is skipped; a
+failed run is tried once more, then recorded as failed with its log. The table is DIR/results.csv (one row per
+run: its label, status, the resolved value of every key set, the summary.json figures flattened, its folder and
+log) and a figure DIR/sweep.png for one or two varied keys. Exit status: 0, 1 if a run failed, 2 for a bad sweep file.
 """
 import argparse
 import csv
@@ -156,15 +157,16 @@ def resolve(s, run, orchestrator):
     return p.stdout if p.returncode == 0 else None
 
 
-def request(s, run, orchestrator, build):
+def request(s, run, orchestrator, shared):
     """What a run directory is made from; a run is reused only if it was made from this: the base, the mode and the
-    overrides as asked, the scenario they resolve to and the robot's URDF (each by its SHA-256), and the build."""
+    overrides as asked, the scenario they resolve to and the robot's URDF (each by its SHA-256), and `shared`, what
+    every run of the sweep shares (the base's and the build's SHA-256)."""
     resolved = resolve(s, run, orchestrator)
     robot = (yaml.safe_load(resolved) or {}).get("robot") if resolved else None
     robot_path = os.path.join(ROOT, robot) if robot else ""
-    return {"base": s["base"], "base_sha256": sha256_of(s["base"]), "mode": s["mode"], "set": run["sets"],
+    return {"base": s["base"], "mode": s["mode"], "set": run["sets"],
             "scenario_sha256": hashlib.sha256(resolved.encode()).hexdigest() if resolved else None,
-            "robot_sha256": sha256_of(robot_path) if os.path.isfile(robot_path) else None, "build_sha256": build}
+            "robot_sha256": sha256_of(robot_path) if os.path.isfile(robot_path) else None, **shared}
 
 
 def read_json(path):
@@ -419,8 +421,8 @@ def main():
     if not os.access(orch, os.X_OK):
         print(f"sweep: no orchestrator at {orch} (build first: bash scripts/build.sh)", file=sys.stderr)
         return 2
-    build = build_sha256(orch)
-    requests = {r["label"]: request(s, r, orch, build) for r in runs}
+    shared = {"base_sha256": sha256_of(s["base"]), "build_sha256": build_sha256(orch)}
+    requests = {r["label"]: request(s, r, orch, shared) for r in runs}
     tasks = [{"label": r["label"], "dir": os.path.join(out, "runs", r["label"]), "request": requests[r["label"]],
               "orchestrator": orch} for r in runs]
     todo = [t for t in tasks if not complete(t["dir"], t["request"])]
