@@ -351,6 +351,15 @@ int sweep_command(const std::string& file, int workers, const std::string& sched
   return exec_python(argv);
 }
 
+// `orchestrator bench all [OPTIONS]`: every performance goal beside its measured value (tools/bench_all.py, which
+// runs the other benchmarks as commands of this orchestrator; docs/performance.md).
+int bench_all_command(const std::vector<std::string>& args) {
+  const fs::path script = fs::path(NEUROLOCO_SOURCE_DIR) / "tools" / "bench_all.py";
+  std::vector<std::string> argv{"/usr/bin/python3", script.string(), "--orchestrator", (bin_dir() / "orchestrator").string()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return exec_python(argv);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -424,6 +433,12 @@ int main(int argc, char** argv) {
       "security", "what DDS Security costs: lockstep runs secured and not, alternating, tick and real-time factor side by side");
   security->add_option("--duration", security_duration, "simulated seconds of each run")->check(CLI::Range(2.0, 600.0));
   security->add_option("--runs", security_runs, "runs of each kind")->check(CLI::Range(1, 50));
+  auto* all = bench->add_subcommand(
+      "all", "every performance goal beside its measured value, in one table (tools/bench_all.py; its --help lists "
+             "its options: --realtime-duration, --smoke, --doc FILE, ...)");
+  all->allow_extras();
+  all->prefix_command();
+  all->set_help_flag();  // --help goes to the script, which lists its options
   add_rt_priority(latency);
   add_rt_priority(rate);
   add_rt_priority(security);
@@ -458,6 +473,7 @@ int main(int argc, char** argv) {
   if (echo->parsed()) return bench_echo(echo_domain, echo_transport);
   if (rate->parsed()) return bench_rate(rate_duration, rate_start, rate_steps, rate_load);
   if (security->parsed()) return bench_security(security_duration, security_runs);
+  if (all->parsed()) return bench_all_command(all->remaining());
   if (latency->parsed()) {
     // Our tick first: a lockstep run of the flat scenario, then the floor measured the same way.
     char tmpl[] = "/tmp/neuroloco_bench_XXXXXX";

@@ -29,3 +29,8 @@ neuroloco_test(test_bad_inputs SOURCES test_bad_inputs.cpp LIBS neuroloco_dds)
 target_compile_definitions(test_bad_inputs PRIVATE NEUROLOCO_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                            NEUROLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_bad_inputs orchestrator simulator leg_controller body_reflex)
+
+# `orchestrator bench all --smoke` (docs/performance.md): every goal's row is measured and printed, from the
+# shortest runs. Its figures are recorded, never asserted; it fails only if a row could not be measured.
+add_test(NAME bench_all_smoke COMMAND $<TARGET_FILE:orchestrator> bench all --smoke)
+set_tests_properties(bench_all_smoke PROPERTIES LABELS bench TIMEOUT 600)
