@@ -240,6 +240,12 @@ Discovery discovery_from_env() {
   }
 }
 
+// The UDP sockets' receive buffer (SO_RCVBUF; the kernel caps it at net.core.rmem_max). At the system's default
+// (208 KiB here) a secured start-up lost 20-297 datagrams on the discovery sockets while seven participants
+// authenticated one another (the kernel's RcvbufErrors), and its handshakes waited for resends; with 4 MiB none
+// (docs/performance.md, "What was tried").
+constexpr std::uint32_t kUdpReceiveBuffer = 4u << 20;
+
 Node::Node(const std::string& name, int domain, Transport transport, std::optional<std::string> security_dir,
            std::optional<Discovery> discovery)
     : name_(name), listener_(std::make_unique<DiscoveryLog>(name)) {
@@ -269,7 +275,9 @@ Node::Node(const std::string& name, int domain, Transport transport, std::option
     if (choice == "shm") {
       pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
     } else if (choice == "udp") {
-      pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+      udp->receiveBufferSize = kUdpReceiveBuffer;
+      pq.transport().user_transports.push_back(udp);
     } else {
       // UDPv4 whose outgoing datagrams are delayed and dropped by a seeded schedule (impaired_transport.hpp).
       const char* spec = std::getenv("NEUROLOCO_IMPAIR");
