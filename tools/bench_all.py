@@ -128,9 +128,22 @@ class Bench:
             return False
 
 
+def steal_reported():
+    """Whether this kernel accounts steal time at all: some guests (a paravirtualized kernel without a steal clock)
+    report none, ever, and a run's 0 % then says nothing."""
+    with open("/proc/stat") as f:
+        fields = f.readline().split()
+    return len(fields) > 8 and int(fields[8]) > 0
+
+
+STEAL_REPORTED = steal_reported()
+
+
 def steal(t):
     s = ((t or {}).get("host_cpu") or {}).get("steal_share")
-    return "-" if s is None else f"{100 * s:.0f} %"
+    if s is None:
+        return "-"
+    return f"{100 * s:.0f} %" if STEAL_REPORTED or s > 0 else "not reported (no steal since boot)"
 
 
 def mark(ok):
