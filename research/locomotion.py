@@ -35,6 +35,7 @@ from concurrent.futures import ThreadPoolExecutor
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(REPO, "tools"))
+from doc_markers import write_between_markers  # noqa: E402
 from sweep import build_sha256, read_json  # noqa: E402  (runs reused as a sweep reuses them)
 from telemetry import LEGS  # noqa: E402  (the project's one leg order)
 BEGIN, END = "<!-- research/locomotion.py: begin -->", "<!-- research/locomotion.py: end -->"
@@ -388,14 +389,7 @@ def publish(tool, text, path, doc, begin, end):
     print(text)
     if not doc:
         return
-    with open(doc) as f:
-        whole = f.read()
-    if begin not in whole or end not in whole:
-        sys.exit(f"{tool}: {doc} lacks the markers {begin} ... {end}")
-    head, rest = whole.split(begin, 1)
-    _, tail = rest.split(end, 1)
-    with open(doc, "w") as f:
-        f.write(head + begin + "\n" + text + "\n" + end + tail)
+    write_between_markers(doc, begin, end, text, tool)
     print(f"{tool}: wrote the tables into {doc}", file=sys.stderr)
 
 

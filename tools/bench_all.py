@@ -31,6 +31,9 @@ import tempfile
 import time
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from doc_markers import write_between_markers  # noqa: E402
+
 BEGIN, END = "<!-- bench all: begin -->", "<!-- bench all: end -->"
 
 
@@ -217,17 +220,6 @@ def table(rows, header):
     return out
 
 
-def write_doc(path, lines):
-    with open(path) as f:
-        text = f.read()
-    if BEGIN not in text or END not in text:
-        raise SystemExit(f"bench all: {path} has no {BEGIN} ... {END} markers")
-    head, rest = text.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    with open(path, "w") as f:
-        f.write(head + BEGIN + "\n\n" + "\n".join(lines) + "\n\n" + END + tail)
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--orchestrator", default=os.path.join(REPO, "build", "bin", "orchestrator"))
@@ -257,7 +249,8 @@ def main():
     lines = table(rows, header)
     print("\n".join(lines))
     if a.doc:
-        write_doc(a.doc, lines)
+        # A blank line on each side of the table, as markdown wants it after the marker comment.
+        write_between_markers(a.doc, BEGIN, END, "\n" + "\n".join(lines) + "\n", "bench all")
     if b.missing:
         print("bench all: not measured: " + "; ".join(b.missing), file=sys.stderr)
         return 1
