@@ -347,6 +347,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
       rd.add_row(from_msg(row));
       progress.show(row.t());
     }
+    rd.flush_rows();  // this wake-up's rows, at most 10 ms of them (the recorder's batches)
     msg::RunEvent ev;
     while (dds::take_one(rec.events, ev)) {
       if (ev.run() != run) continue;

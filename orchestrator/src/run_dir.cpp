@@ -68,28 +68,43 @@ RunDirectory::RunDirectory(const std::string& dir, const Scenario& s, const std:
     latency_ = CsvFile((fs::path(dir) / "latency.csv").string(), "tick,leg,to_leg_us,compute_us,to_sim_us,loop_us");
   std::ofstream(fs::path(dir) / "scenario.yaml") << s.to_yaml();
   loop_us_.reserve(static_cast<std::size_t>(s.ticks()));
-  line_.reserve(4096);
+  rows_pending_.reserve(2 * kPendingBytes);
   cpu_start_ = read_cpu_times();
 }
 
-void RunDirectory::add_row(const TelemetryRecord& r) {
-  line_.clear();
-  append_csv_row(line_, r);
-  telemetry_.write_raw(line_);
-  ++rows_;
-  if (mode_ != "dds") return;
-  loop_us_.push_back(r.loop_us);
-  for (std::size_t i = 0; i < kLegCount; ++i) {
-    const LegLatency& l = r.legs[i].latency;
-    if (!std::isfinite(l.to_leg_us)) continue;  // the leg did not answer this tick
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "%ld,%s,%.1f,%.1f,%.1f,%.1f", r.tick, leg_name(static_cast<int>(i)), l.to_leg_us,
-                  l.compute_us, l.to_sim_us, r.loop_us);
-    latency_.write_line(buf);
-    latency_us_[0].push_back(l.to_leg_us);
-    latency_us_[1].push_back(l.compute_us);
-    latency_us_[2].push_back(l.to_sim_us);
+RunDirectory::~RunDirectory() {
+  try {
+    flush_rows();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "orchestrator: %s\n", e.what());
   }
+}
+
+void RunDirectory::add_row(const TelemetryRecord& r) {
+  append_csv_row(rows_pending_, r);
+  ++rows_;
+  if (mode_ == "dds") {
+    loop_us_.push_back(r.loop_us);
+    for (std::size_t i = 0; i < kLegCount; ++i) {
+      const LegLatency& l = r.legs[i].latency;
+      if (!std::isfinite(l.to_leg_us)) continue;  // the leg did not answer this tick
+      char buf[160];
+      const int n = std::snprintf(buf, sizeof buf, "%ld,%s,%.1f,%.1f,%.1f,%.1f\n", r.tick, leg_name(static_cast<int>(i)),
+                                  l.to_leg_us, l.compute_us, l.to_sim_us, r.loop_us);
+      latency_pending_.append(buf, static_cast<std::size_t>(n));
+      latency_us_[0].push_back(l.to_leg_us);
+      latency_us_[1].push_back(l.compute_us);
+      latency_us_[2].push_back(l.to_sim_us);
+    }
+  }
+  if (rows_pending_.size() >= kPendingBytes) flush_rows();
+}
+
+void RunDirectory::flush_rows() {
+  if (!rows_pending_.empty()) telemetry_.write_raw(rows_pending_);
+  rows_pending_.clear();
+  if (!latency_pending_.empty()) latency_.write_raw(latency_pending_);
+  latency_pending_.clear();
 }
 
 void RunDirectory::add_event(double t, const std::string& kind, const std::string& detail, std::int64_t wall_ns) {
@@ -102,6 +117,7 @@ void RunDirectory::add_injection(std::int64_t wall_ns, const std::string& action
 
 void RunDirectory::finish(const RunOutcome& o) {
   using analysis::Json;
+  flush_rows();
   wall_s_ = o.timing.wall_s;
   const double sim_s = static_cast<double>(rows_) * scenario_.control_period();
   rtf_ = wall_s_ > 0 ? sim_s / wall_s_ : 0;

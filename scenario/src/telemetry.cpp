@@ -1,5 +1,7 @@
 #include "scenario/telemetry.hpp"
 
+#include <charconv>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -18,10 +20,12 @@ std::string telemetry_header() {
 }
 
 namespace {
+// ",%.10g" of v: std::to_chars's general format with a precision is printf's %g, several times faster.
 void num(std::string& out, double v) {
   char buf[32];
-  const int n = std::snprintf(buf, sizeof buf, ",%.10g", v);
-  out.append(buf, static_cast<std::size_t>(n));
+  buf[0] = ',';
+  const auto r = std::to_chars(buf + 1, buf + sizeof buf, v, std::chars_format::general, 10);
+  out.append(buf, static_cast<std::size_t>(r.ptr - buf));
 }
 }  // namespace
 

@@ -37,7 +37,15 @@ class RunDirectory {
  public:
   // Creates the directory (refusing one that already holds a run) and writes scenario.yaml.
   RunDirectory(const std::string& dir, const Scenario& s, const std::string& mode);
+  ~RunDirectory();
+  RunDirectory(const RunDirectory&) = delete;
+  RunDirectory& operator=(const RunDirectory&) = delete;
+  // A tick's row of telemetry.csv (and of latency.csv). Rows are written in whole-row batches: at flush_rows(),
+  // once kPendingBytes are pending, at finish() and when the directory is closed; a write that fails throws
+  // (CsvFile).
   void add_row(const TelemetryRecord& r);
+  void flush_rows();
+  static constexpr std::size_t kPendingBytes = 64 * 1024;
   void add_event(double t, const std::string& kind, const std::string& detail, std::int64_t wall_ns);
   // injections.csv: wall_ns,action,process: what was done to a process (kill, restart), and when. docker/fault.sh
   // appends to the same file when it injects the faults of a run in containers.
@@ -59,7 +67,7 @@ class RunDirectory {
   CsvFile injections_;
   CsvFile latency_;  // DDS runs: latency.csv, one row per leg command of each tick
   std::array<std::vector<double>, 3> latency_us_;  // to_leg, compute, to_sim over every command
-  std::string line_;
+  std::string rows_pending_, latency_pending_;  // whole rows not written yet
   long rows_ = 0;
   std::vector<double> loop_us_;
   std::string summary_, analysis_error_;
