@@ -3,8 +3,11 @@
 // of tick n and used by the legs at tick n + 1.
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <iostream>
 #include <memory>
+#include <mutex>
+#include <vector>
 #include <yaml-cpp/yaml.h>
 
 #include "body_reflex/attitude_reflex.hpp"
@@ -25,12 +28,13 @@ class ReflexProcess {
       : node_("body_reflex", domain),
         control_(node_.reader(node_.topic<msg::RunControlPubSubType>(dds::kControlTopic), dds::Role::kControl)),
         body_(node_.reader(node_.topic<msg::BodyStatePubSubType>(dds::kBodyStateTopic), dds::Role::kTick)),
+        alive_(node_.writer(node_.topic<msg::AliveTokenPubSubType>(dds::kReflexAliveTopic), dds::Role::kAlive)),
         status_(node_, "body_reflex") {
     for (int i = 0; i < kLegCount; ++i)
       reflex_[static_cast<std::size_t>(i)] =
-          node_.writer(node_.topic<msg::ReflexCommandPubSubType>(dds::reflex_topic(i)), dds::Role::kTickLive);
+          node_.writer(node_.topic<msg::ReflexCommandPubSubType>(dds::reflex_topic(i)), dds::Role::kTick);
     dds::attach_data_available(ws_, control_);
-    dds::attach_data_available(ws_, body_);
+    on_body_.listen(body_);  // answered on the thread that received it (docs/performance.md)
   }
 
   int run() {
@@ -41,7 +45,7 @@ class ReflexProcess {
       dds::wait_for_data(ws_, 50ms);
       const auto now = std::chrono::steady_clock::now();
       if (now - last_assert >= dds::kLivelinessAssertPeriod) {
-        for (auto* w : reflex_) w->assert_liveliness();
+        alive_->assert_liveliness();  // alive for the simulator and the legs while this thread runs
         last_assert = now;
       }
       if (!ready && run_ == 0 && dds::matched_writers(body_) > 0 && all_reflexes_matched()) {
@@ -49,9 +53,10 @@ class ReflexProcess {
         status_.publish(msg::STATUS_READY, 0);
       }
       take_control();
-      msg::BodyState b;
-      while (dds::take_one(body_, b))
-        if (b.run() == run_ && reflex_net_ && b.tick() < ticks_) answer(b);  // not another run's, nor beyond its end
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      closing_ = true;  // the reader's thread touches nothing more
     }
     if (!failed_) status_.publish(msg::STATUS_STOPPED, run_);  // a FAILED status stays the last word
     if (!failed_) dds::linger_until_unmatched(control_, dds::kLingerAfterStop);  // the orchestrator leaves first
@@ -73,9 +78,13 @@ class ReflexProcess {
           const YAML::Node root = YAML::Load(c.scenario());
           const ReflexParams p = reflex_param_table().load(root["reflex"], "run/control");
           const RunParams run = load_run_params(root, "run/control");
-          reflex_net_ = std::make_unique<AttitudeReflex>(p, 1.0 / run.control_rate);
-          ticks_ = run.ticks();
-          run_ = c.run();
+          auto net = std::make_unique<AttitudeReflex>(p, 1.0 / run.control_rate);
+          {
+            std::lock_guard<std::mutex> lock(mutex_);
+            reflex_net_ = std::move(net);
+            ticks_ = run.ticks();
+            run_ = c.run();
+          }
           status_.publish(msg::STATUS_RUNNING, run_);
         } catch (const std::exception& e) {
           std::cerr << "body_reflex: " << e.what() << "\n";
@@ -88,14 +97,30 @@ class ReflexProcess {
     }
   }
 
-  // A body state of a tick already answered is the simulator sending it again (for a leg waiting on this
-  // process after a restart): the same reflexes are sent again; the network does not step twice.
-  void answer(const msg::BodyState& b) {
-    if (answered_ && b.tick() <= last_[0].tick()) {
-      if (b.tick() == last_[0].tick())
-        for (std::size_t i = 0; i < 4; ++i) reflex_[i]->write(&last_[i]);
-      return;
+  // On the thread that received body states (Fast DDS holds the reader's lock): taken from this reader only,
+  // answered under our lock, written once it is released. The main thread never holds our lock while it calls
+  // into Fast DDS.
+  void on_body() {
+    std::vector<msg::BodyState> got;
+    msg::BodyState b;
+    while (dds::take_one(body_, b)) got.push_back(b);
+    std::vector<std::array<msg::ReflexCommand, kLegCount>> out;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (closing_) return;
+      for (const auto& s : got)
+        if (s.run() == run_ && reflex_net_ && s.tick() < ticks_ && answer(s))  // not another run's, nor beyond its end
+          out.push_back(last_);
     }
+    for (auto& r : out)
+      for (std::size_t i = 0; i < kLegCount; ++i) reflex_[i]->write(&r[i]);
+  }
+
+  // A body state of a tick already answered is the simulator sending it again (for a leg waiting on this
+  // process after a restart): the same reflexes are sent again; the network does not step twice. Returns true
+  // if last_ is to be sent.
+  bool answer(const msg::BodyState& b) {
+    if (answered_ && b.tick() <= last_[0].tick()) return b.tick() == last_[0].tick();
     ReflexInput in;
     in.roll = b.roll();
     in.pitch = b.pitch();
@@ -108,15 +133,22 @@ class ReflexProcess {
       r.t(b.t());
       r.hip2(out[i].hip2);
       r.knee(out[i].knee);
-      reflex_[i]->write(&r);
       last_[i] = r;
     }
     answered_ = true;
+    return true;
   }
+
+  // Shared with the reader's thread, under mutex_; declared before node_, so that thread (which runs until node_ is
+  // gone) finds them, and does nothing once closing_.
+  std::mutex mutex_;
+  bool closing_ = false;
+  dds::DataCallback on_body_{[this](dds::fdds::DataReader*) { on_body(); }};
 
   dds::Node node_;
   dds::fdds::DataReader* control_;
   dds::fdds::DataReader* body_;
+  dds::fdds::DataWriter* alive_;
   std::array<dds::fdds::DataWriter*, kLegCount> reflex_{};
   dds::StatusPublisher status_;
   dds::fdds::WaitSet ws_;

@@ -4,9 +4,12 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <atomic>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <vector>
 
 #include "common/cli.hpp"
 #include "common/dds.hpp"
@@ -28,12 +31,17 @@ class LegProcess {
         node_(name_, domain),
         control_(node_.reader(node_.topic<msg::RunControlPubSubType>(dds::kControlTopic), dds::Role::kControl)),
         sensor_(node_.reader(node_.topic<msg::LegSensorPubSubType>(dds::leg_sensor_topic(leg)), dds::Role::kTick)),
-        reflex_(node_.reader(node_.topic<msg::ReflexCommandPubSubType>(dds::reflex_topic(leg)), dds::Role::kTickLive)),
-        command_(node_.writer(node_.topic<msg::LegCommandPubSubType>(dds::leg_command_topic(leg)), dds::Role::kTickLive)),
+        reflex_(node_.reader(node_.topic<msg::ReflexCommandPubSubType>(dds::reflex_topic(leg)), dds::Role::kTick)),
+        reflex_alive_(node_.reader(node_.topic<msg::AliveTokenPubSubType>(dds::kReflexAliveTopic), dds::Role::kAlive)),
+        command_(node_.writer(node_.topic<msg::LegCommandPubSubType>(dds::leg_command_topic(leg)), dds::Role::kTick)),
+        alive_(node_.writer(node_.topic<msg::AliveTokenPubSubType>(dds::leg_alive_topic(leg)), dds::Role::kAlive)),
         status_(node_, name_) {
     dds::attach_data_available(ws_, control_);
-    dds::attach_data_available(ws_, sensor_);
-    dds::attach_data_available(ws_, reflex_);
+    // The tick's work is done on the thread that received the sample (docs/performance.md, "Answering in the
+    // reader's thread"): no other thread is woken for it.
+    on_sensor_.listen(sensor_);
+    on_reflex_.listen(reflex_);
+    on_reflex_alive_.listen(reflex_alive_);
   }
 
   int run() {
@@ -42,6 +50,7 @@ class LegProcess {
     while (!stop_requested() && !finished_) {
       dds::wait_for_data(ws_, 50ms);
       const auto now = std::chrono::steady_clock::now();
+      const bool reflex_alive = dds::alive_writers(reflex_alive_) > 0;
       // Ready once matched with the simulator and once the body reflex's writer is alive as this leg sees it (in
       // lockstep a leg waits for the reflex only while it is alive: a leg that had not seen it yet would go on
       // without it, and the run would not be deterministic). Before a run, nothing less will do: a secured
@@ -53,20 +62,27 @@ class LegProcess {
       const bool matched = dds::matched_writers(sensor_) > 0 && dds::matched_readers(command_) > 0;
       if (!matched) matched_since_.reset();
       if (matched && !matched_since_) matched_since_ = now;
-      if (!ready_ && matched && (dds::alive_writers(reflex_) > 0 || (run_ != 0 && now - *matched_since_ > 1s))) {
-        ready_ = true;
+      if (!ready_ && matched && (reflex_alive || (run_ != 0 && now - *matched_since_ > 1s))) {
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          ready_ = true;
+        }
         if (run_ == 0) publish_status(msg::STATUS_READY, "");
       }
-      // Liveliness is asserted by every command; while idle (between runs, or while the simulator waits on
-      // another leg) assert it explicitly so the simulator does not take this leg for dead.
+      // This leg is alive for the simulator while this thread asserts it (a frozen or killed process is seen
+      // lost within the lease).
       if (ready_ && now - last_assert >= dds::kLivelinessAssertPeriod) {
-        command_->assert_liveliness();
+        alive_->assert_liveliness();
         last_assert = now;
       }
       take_control();
-      take_reflexes();
-      take_sensors();
-      if (ready_ && pending_ && answer(*pending_)) pending_.reset();
+      // A sample left waiting for a reflex that will not come (the body reflex lost), or that came before this
+      // leg was ready: answered here.
+      answer_now([] { return false; });
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      closing_ = true;  // the reader's thread touches nothing more
     }
     if (!failed_) publish_status(msg::STATUS_STOPPED, "");  // a FAILED status stays the last word
     // The orchestrator leaves first (common/dds.hpp).
@@ -84,13 +100,17 @@ class LegProcess {
       if (c.command() == msg::CONTROL_START && run_ == 0) {
         try {
           const LegConfig cfg = leg_config_from_yaml(c.scenario(), "run/control");
-          circuit_ = std::make_unique<LegCircuit>(cfg.controller, cfg.leg_joint_map[static_cast<std::size_t>(leg_)],
-                                                  cfg.initial_o1[leg_], cfg.initial_o2[leg_], cfg.control_period);
-          lockstep_ = cfg.lockstep;
-          ticks_ = cfg.ticks;
-          run_ = c.run();
-          pending_.reset();
-          reflexes_.clear();
+          auto circuit = std::make_unique<LegCircuit>(cfg.controller, cfg.leg_joint_map[static_cast<std::size_t>(leg_)],
+                                                      cfg.initial_o1[leg_], cfg.initial_o2[leg_], cfg.control_period);
+          {
+            std::lock_guard<std::mutex> lock(mutex_);
+            circuit_ = std::move(circuit);
+            lockstep_ = cfg.lockstep;
+            ticks_ = cfg.ticks;
+            run_ = c.run();
+            pending_.reset();
+            reflexes_.clear();
+          }
           publish_status(msg::STATUS_RUNNING, "");
         } catch (const std::exception& e) {
           std::cerr << name_ << ": " << e.what() << "\n";
@@ -104,14 +124,50 @@ class LegProcess {
         if (!answered_)
           std::cerr << name_ << ": stopped before its first tick: its command writer matched " << dds::matched_readers(command_)
                     << " reader(s), its sensor reader " << dds::matched_writers(sensor_) << " writer(s), the reflex "
-                    << dds::alive_writers(reflex_) << " alive writer(s); ready " << (ready_ ? "yes" : "no") << "\n";
+                    << dds::alive_writers(reflex_alive_) << " alive writer(s); ready " << (ready_ ? "yes" : "no") << "\n";
       }
     }
   }
 
-  void take_reflexes() {
+  // The tick's work, on the thread that received a sensor or reflex sample. Fast DDS holds that reader's lock
+  // while it calls here, and another receive thread may hold the other's: each callback takes from its own reader
+  // only, before it takes our lock, and the reflex's liveliness comes in by its own callback. The main thread never
+  // holds our lock while it calls into Fast DDS.
+  void on_sensor() {
+    std::vector<msg::LegSensor> got;
+    msg::LegSensor s;
+    while (dds::take_one(sensor_, s)) got.push_back(s);
+    answer_now([&] { return take_sensors(got); });
+  }
+  void on_reflex() {
+    std::vector<msg::ReflexCommand> got;
     msg::ReflexCommand r;
-    while (dds::take_one(reflex_, r)) {
+    while (dds::take_one(reflex_, r)) got.push_back(r);
+    answer_now([&] {
+      take_reflexes(got);
+      return false;
+    });
+  }
+  // Under our lock: `take` (true if the last command is to be sent again), then the waiting sensor sample
+  // answered if its reflex is in; the commands are written once the lock is released.
+  template <class Take>
+  void answer_now(Take&& take) {
+    std::optional<msg::LegCommand> out, repeat;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (closing_) return;
+      if (take()) repeat = last_command_;
+      if (ready_ && pending_) {
+        out = answer(*pending_, reflex_alive_count_ > 0);
+        if (out) pending_.reset();
+      }
+    }
+    if (repeat) command_->write(&*repeat);
+    if (out) command_->write(&*out);
+  }
+
+  void take_reflexes(const std::vector<msg::ReflexCommand>& got) {
+    for (const auto& r : got) {
       if (r.run() != run_ || r.tick() >= ticks_) continue;  // another run's, or of a tick this run never reaches
       reflexes_[r.tick()] = r;
       while (reflexes_.size() > 16) reflexes_.erase(reflexes_.begin());
@@ -123,16 +179,18 @@ class LegProcess {
   // A sample of a tick already answered is the simulator asking again: the same command is sent again, the
   // circuit does not step twice. A sample of another run, or of a tick beyond the run's last, is not the
   // simulator's: answered, it would step the circuit and leave every later tick of the run unanswered.
-  void take_sensors() {
-    msg::LegSensor s;
-    while (dds::take_one(sensor_, s)) {
+  // Returns true if the last command is to be sent again.
+  bool take_sensors(const std::vector<msg::LegSensor>& got) {
+    bool repeat = false;
+    for (const auto& s : got) {
       if (s.run() != run_ || !circuit_ || s.tick() >= ticks_) continue;
       if (answered_ && s.tick() <= last_command_.tick()) {
-        if (s.tick() == last_command_.tick()) command_->write(&last_command_);
+        repeat = repeat || s.tick() == last_command_.tick();
         continue;
       }
       if (!pending_ || s.tick() > pending_->sensor.tick()) pending_ = Pending{s, monotonic_ns()};
     }
+    return repeat;
   }
 
   struct Pending {
@@ -140,10 +198,10 @@ class LegProcess {
     std::int64_t received_ns;
   };
 
-  // Computes and publishes the command for one sensor sample. In lockstep it first waits for the reflex of
-  // the previous tick (while the body reflex is alive), so a run is deterministic; in realtime the newest
-  // reflex is used. Returns false to wait.
-  bool answer(const Pending& p) {
+  // Computes the command for one sensor sample. In lockstep it first waits for the reflex of the previous tick
+  // (while the body reflex is alive), so a run is deterministic; in realtime the newest reflex is used. Returns
+  // nothing to wait.
+  std::optional<msg::LegCommand> answer(const Pending& p, bool reflex_alive) {
     const std::uint32_t tick = p.sensor.tick();
     const msg::ReflexCommand* reflex = nullptr;
     if (tick > 0) {
@@ -151,8 +209,8 @@ class LegProcess {
       const bool newer_held = !reflexes_.empty() && reflexes_.rbegin()->first >= tick;
       if (it != reflexes_.end()) {
         reflex = &it->second;
-      } else if (lockstep_ && dds::alive_writers(reflex_) > 0 && !newer_held) {
-        return false;  // the reflex of tick - 1 is on its way
+      } else if (lockstep_ && reflex_alive && !newer_held) {
+        return std::nullopt;  // the reflex of tick - 1 is on its way
       } else if (!lockstep_ && !reflexes_.empty()) {
         reflex = &reflexes_.rbegin()->second;
       }
@@ -186,11 +244,19 @@ class LegProcess {
     c.rejected(out.rejected);
     c.recv_ns(p.received_ns);
     c.send_ns(monotonic_ns());
-    command_->write(&c);
     last_command_ = c;
     answered_ = true;
-    return true;
+    return c;
   }
+
+  // What the readers' thread shares with the main thread, under mutex_. Declared before node_, so that a reader's
+  // thread, which runs until node_ is gone, finds them (it does nothing once closing_).
+  std::mutex mutex_;
+  bool closing_ = false;
+  std::atomic<int> reflex_alive_count_{0};  // alive writers of body_reflex/alive, as its reader's callback last said
+  dds::DataCallback on_sensor_{[this](dds::fdds::DataReader*) { on_sensor(); }};
+  dds::DataCallback on_reflex_{[this](dds::fdds::DataReader*) { on_reflex(); }};
+  dds::DataCallback on_reflex_alive_{{}, [this](int alive) { reflex_alive_count_ = alive; }};
 
   int leg_;
   std::string name_;
@@ -198,7 +264,9 @@ class LegProcess {
   dds::fdds::DataReader* control_;
   dds::fdds::DataReader* sensor_;
   dds::fdds::DataReader* reflex_;
+  dds::fdds::DataReader* reflex_alive_;
   dds::fdds::DataWriter* command_;
+  dds::fdds::DataWriter* alive_;
   dds::StatusPublisher status_;
   dds::fdds::WaitSet ws_;
 

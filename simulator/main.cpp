@@ -6,6 +6,10 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <vector>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -50,15 +54,22 @@ class SimulatorProcess : public TickTransport {
         telemetry_(node_.writer(node_.topic<msg::TelemetryRowPubSubType>(dds::kTelemetryTopic), dds::Role::kRecord)),
         event_(node_.writer(node_.topic<msg::RunEventPubSubType>(dds::kEventTopic), dds::Role::kRecord)),
         // The body reflex's liveliness, and which tick it has answered (it writes LH's reflex last).
-        reflex_live_(node_.reader(node_.topic<msg::ReflexCommandPubSubType>(dds::reflex_topic(3)), dds::Role::kTickLive)),
+        reflex_lh_(node_.reader(node_.topic<msg::ReflexCommandPubSubType>(dds::reflex_topic(3)), dds::Role::kTick)),
+        reflex_alive_(node_.reader(node_.topic<msg::AliveTokenPubSubType>(dds::kReflexAliveTopic), dds::Role::kAlive)),
         status_(node_, "simulator") {
     for (int i = 0; i < kLegCount; ++i) {
       const auto k = static_cast<std::size_t>(i);
       sensor_[k] = node_.writer(node_.topic<msg::LegSensorPubSubType>(dds::leg_sensor_topic(i)), dds::Role::kTick);
-      command_[k] = node_.reader(node_.topic<msg::LegCommandPubSubType>(dds::leg_command_topic(i)), dds::Role::kTickLive);
-      dds::attach_data_available(commands_ws_, command_[k]);
+      command_[k] = node_.reader(node_.topic<msg::LegCommandPubSubType>(dds::leg_command_topic(i)), dds::Role::kTick);
+      alive_[k] = node_.reader(node_.topic<msg::AliveTokenPubSubType>(dds::leg_alive_topic(i)), dds::Role::kAlive);
+      on_command_[k] = std::make_unique<dds::DataCallback>([this, k](dds::fdds::DataReader* r) { on_command(k, r); });
+      on_command_[k]->listen(command_[k]);
     }
     dds::attach_data_available(control_ws_, control_);
+  }
+  ~SimulatorProcess() override {
+    std::lock_guard<std::mutex> lock(inbox_mutex_);
+    closing_ = true;  // the readers' thread touches nothing more
   }
 
   int run() {
@@ -93,9 +104,11 @@ class SimulatorProcess : public TickTransport {
  private:
   bool peers_matched() const {
     for (std::size_t i = 0; i < kLegCount; ++i)
-      if (dds::matched_readers(sensor_[i]) == 0 || dds::matched_writers(command_[i]) == 0) return false;
+      if (dds::matched_readers(sensor_[i]) == 0 || dds::matched_writers(command_[i]) == 0 ||
+          dds::matched_writers(alive_[i]) == 0)
+        return false;
     return dds::matched_readers(body_) > 0 && dds::matched_readers(telemetry_) > 0 &&
-           dds::matched_writers(reflex_live_) > 0;
+           dds::matched_writers(reflex_lh_) > 0 && dds::matched_writers(reflex_alive_) > 0;
   }
 
   void event(double t, const std::string& kind, const std::string& detail) {
@@ -127,8 +140,9 @@ class SimulatorProcess : public TickTransport {
         if (s.run() == run_ && s.state() == msg::STATUS_RUNNING) running[s.name()] = true;
       missing.clear();
       for (const auto& p : kPeers) {
-        const auto leg = p.rfind("leg_", 0) == 0 ? leg_index(p.substr(4)) : std::nullopt;
-        auto*& reader = leg ? command_[static_cast<std::size_t>(*leg)] : reflex_live_;
+        int leg = -1;  // the body reflex
+        if (p.rfind("leg_", 0) == 0) leg = leg_index(p.substr(4)).value_or(-1);
+        auto*& reader = leg >= 0 ? alive_[static_cast<std::size_t>(leg)] : reflex_alive_;
         const bool alive = dds::alive_writers(reader) > 0;
         const bool matched = dds::matched_writers(reader) > 0;
         if (running[p] && matched && !alive) {
@@ -138,7 +152,7 @@ class SimulatorProcess : public TickTransport {
                       << dds::liveliness_detail(reader) << ") for "
                       << std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - since).count()
                       << " ms: its reader is made again\n";
-            renew(reader, leg.has_value());
+            renew(reader);
             renewed[p] = true;
             ++readers_renewed_;
           }
@@ -159,12 +173,8 @@ class SimulatorProcess : public TickTransport {
     return false;
   }
 
-  // Makes a liveliness reader again in its place (a leg's command reader also in the commands' wait set).
-  void renew(dds::fdds::DataReader*& reader, bool command) {
-    if (command) commands_ws_.detach_condition(reader->get_statuscondition());
-    reader = node_.renew(reader, dds::Role::kTickLive);
-    if (command) dds::attach_data_available(commands_ws_, reader);
-  }
+  // Makes a liveliness reader again in its place.
+  void renew(dds::fdds::DataReader*& reader) { reader = node_.renew(reader, dds::Role::kAlive); }
 
   int run_scenario(const std::string& yaml) {
     std::unique_ptr<sim::Plant> plant;
@@ -223,23 +233,38 @@ class SimulatorProcess : public TickTransport {
   void send(std::uint32_t tick, const sim::PlantSensors& s) override {
     plant_time_ = s.t;
     publish_sensors(s, tick);
+    body_due_ = body_state(s, tick);
+    body_sent_ = false;
     latency_.fill(LegLatency{});
+  }
+  void send_body(std::uint32_t, const sim::PlantSensors&) override {
+    if (!body_sent_) body_->write(&body_due_);
+    body_sent_ = true;
   }
   void take(std::uint32_t tick, std::array<bool, kLegCount>& got, std::array<sim::LegSetPoint, kLegCount>& set,
             std::array<LegReport, kLegCount>& reports) override {
     take_commands(tick, got, set, reports);
   }
-  void wait_for_commands(std::chrono::milliseconds timeout) override { dds::wait_for_data(commands_ws_, timeout); }
+  void wait_for_commands(std::uint32_t tick, const std::array<bool, kLegCount>& awaited,
+                         std::chrono::milliseconds timeout) override {
+    std::unique_lock<std::mutex> lock(inbox_mutex_);
+    awaited_tick_ = tick;
+    awaited_ = awaited;
+    inbox_cv_.wait_for(lock, timeout, [this] { return all_awaited_in(); });
+    awaited_.fill(false);
+  }
   void resend(std::size_t leg) override {
     sensor_[leg]->write(&last_sensor_[leg]);
-    // The body state too: a leg may be waiting for a reflex that a restarted body reflex never saw.
-    body_->write(&last_body_);
+    // This tick's body state too, sooner than it would go: a leg may be waiting for a reflex that a restarted body
+    // reflex never saw, and goes on without it once it holds a newer one.
+    body_->write(&body_due_);
+    body_sent_ = true;
   }
-  bool leg_alive(std::size_t leg) override { return dds::alive_writers(command_[leg]) > 0; }
-  bool reflex_alive() override { return dds::alive_writers(reflex_live_) > 0; }
+  bool leg_alive(std::size_t leg) override { return dds::alive_writers(alive_[leg]) > 0; }
+  bool reflex_alive() override { return dds::alive_writers(reflex_alive_) > 0; }
   bool reflex_answered(long tick) override {
     msg::ReflexCommand r;
-    while (dds::take_one(reflex_live_, r))
+    while (dds::take_one(reflex_lh_, r))
       if (r.run() == run_) reflex_tick_ = std::max<long>(reflex_tick_, static_cast<long>(r.tick()));
     return reflex_tick_ >= tick;
   }
@@ -250,8 +275,6 @@ class SimulatorProcess : public TickTransport {
   }
   LegLatency latency(std::size_t leg) const override { return latency_[leg]; }
 
-  // The legs' sensors first (they are on the tick's critical path), then the body state for the reflex, whose
-  // answer is only needed at the next tick.
   void publish_sensors(const sim::PlantSensors& s, std::uint32_t tick) {
     const std::uint8_t phase = s.held ? msg::PHASE_HELD : msg::PHASE_RUNNING;
     const std::int64_t stamp = monotonic_ns();
@@ -272,6 +295,10 @@ class SimulatorProcess : public TickTransport {
       sensor_[i]->write(&m);
       last_sensor_[i] = m;
     }
+  }
+
+  msg::BodyState body_state(const sim::PlantSensors& s, std::uint32_t tick) const {
+    const std::uint8_t phase = s.held ? msg::PHASE_HELD : msg::PHASE_RUNNING;
     msg::BodyState b;
     b.run(run_);
     b.tick(tick);
@@ -285,8 +312,7 @@ class SimulatorProcess : public TickTransport {
     b.yaw(s.body.yaw);
     b.vx(s.body.vx);
     for (std::size_t i = 0; i < kLegCount; ++i) b.grf()[i] = s.legs[i].grf;
-    body_->write(&b);
-    last_body_ = b;
+    return b;
   }
 
   // One controller per leg: the writer of the leg's commands used is the leg's owner. A command from another
@@ -296,7 +322,7 @@ class SimulatorProcess : public TickTransport {
   bool from_owner(std::size_t i, const dds::fdds::InstanceHandle_t& writer, std::uint32_t tick) {
     // The liveliness is asked only of a command from another writer: the owner's own pass at once.
     const bool gone = owner_[i] == dds::fdds::InstanceHandle_t{} ||
-                      (static_cast<long>(tick) - owner_tick_[i] >= 2 && dds::alive_writers(command_[i]) <= 1);
+                      (static_cast<long>(tick) - owner_tick_[i] >= 2 && dds::alive_writers(alive_[i]) <= 1);
     if (writer == owner_[i] || gone) {
       owner_[i] = writer;
       return true;
@@ -312,15 +338,47 @@ class SimulatorProcess : public TickTransport {
     return false;
   }
 
-  // Takes every command waiting; the ones of this tick fill `got`, and the newest of any tick is the set point.
+  // A leg's commands, on the thread that received them (Fast DDS holds the reader's lock): taken from that reader
+  // only, put in the leg's inbox under our lock, and the main thread woken once every leg it waits for has
+  // answered its tick; one wake-up a tick, not one a command (docs/performance.md).
+  void on_command(std::size_t leg, dds::fdds::DataReader* reader) {
+    std::vector<Received> got;
+    msg::LegCommand c;
+    dds::fdds::InstanceHandle_t writer;
+    while (dds::take_one(reader, c, &writer)) got.push_back({c, writer, monotonic_ns()});
+    bool wake = false;
+    {
+      std::lock_guard<std::mutex> lock(inbox_mutex_);
+      if (closing_) return;
+      auto& in = inbox_[leg];
+      in.insert(in.end(), got.begin(), got.end());
+      wake = awaited_[leg] && all_awaited_in();
+    }
+    if (wake) inbox_cv_.notify_one();
+  }
+  // Under inbox_mutex_: every awaited leg has a command of the awaited tick in its inbox.
+  bool all_awaited_in() const {
+    for (std::size_t i = 0; i < kLegCount; ++i)
+      if (awaited_[i] && std::none_of(inbox_[i].begin(), inbox_[i].end(),
+                                      [this](const Received& r) { return r.command.tick() == awaited_tick_; }))
+        return false;
+    return true;
+  }
+
+  // Takes every command come; the ones of this tick fill `got`, and the newest of any tick is the set point.
   // A command of another run, of a tick not sent yet, or of a tick no newer than one already used (a stale
   // sample, or a repeat) is ignored: it never takes the place of a newer answer.
   void take_commands(std::uint32_t tick, std::array<bool, kLegCount>& got, std::array<sim::LegSetPoint, kLegCount>& set,
                      std::array<LegReport, kLegCount>& reports) {
+    std::array<std::vector<Received>, kLegCount> inbox;
+    {
+      std::lock_guard<std::mutex> lock(inbox_mutex_);
+      inbox.swap(inbox_);
+    }
     for (std::size_t i = 0; i < kLegCount; ++i) {
-      msg::LegCommand c;
-      dds::fdds::InstanceHandle_t writer;
-      while (dds::take_one(command_[i], c, &writer)) {
+      for (const Received& r : inbox[i]) {
+        const msg::LegCommand& c = r.command;
+        const dds::fdds::InstanceHandle_t& writer = r.writer;
         if (c.run() != run_ || c.tick() > tick) continue;
         if (!from_owner(i, writer, tick)) continue;
         if (static_cast<long>(c.tick()) <= newest_command_[i]) {
@@ -334,7 +392,7 @@ class SimulatorProcess : public TickTransport {
           const double us = 1e-3;
           latency_[i] = {static_cast<double>(c.recv_ns() - last_sensor_[i].stamp_ns()) * us,
                          static_cast<double>(c.send_ns() - c.recv_ns()) * us,
-                         static_cast<double>(monotonic_ns() - c.send_ns()) * us};
+                         static_cast<double>(r.received_ns - c.send_ns()) * us};
           if (tick > 0 && c.reflex_tick() != static_cast<std::int32_t>(tick) - 1) ++reflex_missed_;
         }
         for (std::size_t j = 0; j < 3; ++j) set[i].q[j] = c.q_cmd()[j];
@@ -343,20 +401,39 @@ class SimulatorProcess : public TickTransport {
     }
   }
 
+  // The legs' commands as their readers' thread took them, under inbox_mutex_ (with what the main thread waits
+  // for). Declared before node_, so that thread (which runs until node_ is gone) finds them, and does nothing
+  // once closing_.
+  struct Received {
+    msg::LegCommand command;
+    dds::fdds::InstanceHandle_t writer;
+    std::int64_t received_ns;
+  };
+  std::mutex inbox_mutex_;
+  std::condition_variable inbox_cv_;
+  bool closing_ = false;
+  std::array<std::vector<Received>, kLegCount> inbox_;
+  std::uint32_t awaited_tick_ = 0;
+  std::array<bool, kLegCount> awaited_{};  // the legs whose command of awaited_tick_ the main thread waits for
+  std::array<std::unique_ptr<dds::DataCallback>, kLegCount> on_command_;
+
   dds::Node node_;
   dds::fdds::DataReader* control_;
   dds::fdds::DataReader* status_in_;
   dds::fdds::DataWriter* body_;
   dds::fdds::DataWriter* telemetry_;
   dds::fdds::DataWriter* event_;
-  dds::fdds::DataReader* reflex_live_;
+  dds::fdds::DataReader* reflex_lh_;     // the body reflex's answers, seen on reflex/LH (reflex_answered)
+  dds::fdds::DataReader* reflex_alive_;  // body_reflex/alive
   dds::StatusPublisher status_;
   std::array<dds::fdds::DataWriter*, kLegCount> sensor_{};
   std::array<dds::fdds::DataReader*, kLegCount> command_{};
-  dds::fdds::WaitSet control_ws_, commands_ws_;
+  std::array<dds::fdds::DataReader*, kLegCount> alive_{};  // leg/<L>/alive
+  dds::fdds::WaitSet control_ws_;
   std::uint64_t run_ = 0;
   std::array<msg::LegSensor, kLegCount> last_sensor_{};  // this tick's samples, for a resend
-  msg::BodyState last_body_;
+  msg::BodyState body_due_;  // this tick's body state, sent once the commands are in (or with a resend)
+  bool body_sent_ = false;
   std::array<LegLatency, kLegCount> latency_{};  // of this tick's commands
   std::array<long, kLegCount> newest_command_{};  // the tick of each leg's newest command used (-1: none yet)
   long reflex_tick_ = -1;  // the newest tick the body reflex has answered (seen on reflex/LH)

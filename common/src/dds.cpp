@@ -31,6 +31,7 @@ using eprosima::fastrtps::types::ReturnCode_t;
 std::string leg_sensor_topic(int leg) { return std::string("leg/") + leg_name(leg) + "/sensor"; }
 std::string leg_command_topic(int leg) { return std::string("leg/") + leg_name(leg) + "/command"; }
 std::string reflex_topic(int leg) { return std::string("reflex/") + leg_name(leg); }
+std::string leg_alive_topic(int leg) { return std::string("leg/") + leg_name(leg) + "/alive"; }
 
 namespace {
 
@@ -47,22 +48,28 @@ void apply(Qos& q, Role role) {
   q.data_sharing().off();
   switch (role) {
     case Role::kTick:
-    case Role::kTickLive:
       // Reliable: in lockstep a lost sensor or command would stall the tick, so none may be lost. Keep the last
       // 8: at most one tick is ever outstanding in lockstep (a reflex may lag one tick behind the body state it
-      // answers), and in realtime the newest sample is the one used, older ones are dropped, not queued.
+      // answers), and in realtime the newest sample is the one used, older ones are dropped, not queued. No
+      // liveliness lease: with one, Fast DDS restarts a lease timer (and wakes its event thread) on each sample
+      // written and each received: 6 % of a lockstep tick's wall time (docs/performance.md, "What was tried").
       q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
       q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
       q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
       q.history().depth = 8;
-      if (role == Role::kTickLive) {
-        // MANUAL_BY_TOPIC: each write asserts the writer, and a short lease reports a killed leg within it. (In
-        // Fast DDS 2.9.1 AUTOMATIC and MANUAL_BY_PARTICIPANT liveliness report a SIGKILLed writer only when its
-        // participant's lease expires if another participant is alive: upstream issue 4373.)
-        q.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
-        q.liveliness().lease_duration = duration(kLivelinessLease);
-        q.liveliness().announcement_period = duration(kLivelinessAssertPeriod);
-      }
+      break;
+    case Role::kAlive:
+      // MANUAL_BY_TOPIC, asserted by its process every kLivelinessAssertPeriod, and a short lease that reports a
+      // killed process within it. (In Fast DDS 2.9.1 AUTOMATIC and MANUAL_BY_PARTICIPANT liveliness report a
+      // SIGKILLed writer only when its participant's lease expires if another participant is alive: upstream issue
+      // 4373.) Reliable, volatile, keep last 1: no sample is written.
+      q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+      q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+      q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 1;
+      q.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+      q.liveliness().lease_duration = duration(kLivelinessLease);
+      q.liveliness().announcement_period = duration(kLivelinessAssertPeriod);
       break;
     case Role::kControl:
       // The latest run control and status, delivered reliably and kept for processes that join late (a
@@ -84,6 +91,7 @@ void apply(Qos& q, Role role) {
 }
 
 }  // namespace
+
 
 fdds::DataWriterQos writer_qos(Role role) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
@@ -369,6 +377,14 @@ void attach_data_available(fdds::WaitSet& ws, fdds::DataReader* reader) {
   fdds::StatusCondition& c = reader->get_statuscondition();
   c.set_enabled_statuses(fdds::StatusMask::data_available());
   ws.attach_condition(c);
+}
+
+void DataCallback::listen(fdds::DataReader* reader) {
+  fdds::StatusMask mask = fdds::StatusMask::none();
+  if (on_data_) mask << fdds::StatusMask::data_available();
+  if (on_alive_) mask << fdds::StatusMask::liveliness_changed();
+  if (reader->set_listener(this, mask) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error("cannot set the listener of the reader on " + reader->get_topicdescription()->get_name());
 }
 
 int matched_writers(fdds::DataReader* reader) {

@@ -118,10 +118,13 @@ class Loop {
         if (!lockstep)
           wait = std::min(wait, std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()) +
                                     std::chrono::milliseconds(1));
-        tr_.wait_for_commands(wait);
+        std::array<bool, kLegCount> awaited{};
+        for (std::size_t i = 0; i < kLegCount; ++i) awaited[i] = alive_[i] && !got[i];
+        tr_.wait_for_commands(tick, awaited, wait);
       }
       for (std::size_t i = 0; i < kLegCount; ++i)
         if (alive_[i] && !got[i]) ++st.late;  // realtime: the newest command it has is used instead
+      tr_.send_body(tick, sensors);
 
       const double loop_us =
           policy_.measure_loop ? std::chrono::duration<double, std::micro>(t_all - t_pub).count() : 0.0;

@@ -286,7 +286,8 @@ TEST(Security, CertificateScriptIsIdempotentAndSignsEveryDocument) {
   std::vector<std::string> topics;
   for (auto at = rf.find("<topic>"); at != std::string::npos; at = rf.find("<topic>", at + 1))
     topics.push_back(rf.substr(at + 7, rf.find("</topic>", at) - at - 7));
-  EXPECT_EQ(topics, (std::vector<std::string>{"leg/RF/command", "run/status", "leg/RF/sensor", "reflex/RF", "run/control"}));
+  EXPECT_EQ(topics, (std::vector<std::string>{"leg/RF/command", "leg/RF/alive", "run/status", "leg/RF/sensor", "reflex/RF",
+                                              "body_reflex/alive", "run/control"}));
   EXPECT_NE(rf.find("<subject_name>CN=leg_RF,O=neuroloco</subject_name>"), std::string::npos);
   EXPECT_NE(rf.find("<default>DENY</default>"), std::string::npos);
 
@@ -334,7 +335,7 @@ TEST(Security, ParticipantWithoutCertificateSeesNoEndpointAndInjectsNothing) {
     Probe probe(domain, "intruder", std::nullopt);
     ASSERT_NE(probe.p, nullptr);
     auto* stop = probe.writer<msg::RunControlPubSubType>(nd::kControlTopic, nd::Role::kControl);
-    auto* command = probe.writer<msg::LegCommandPubSubType>(nd::leg_command_topic(0), nd::Role::kTickLive);
+    auto* command = probe.writer<msg::LegCommandPubSubType>(nd::leg_command_topic(0), nd::Role::kTick);
     auto* telemetry = probe.reader<msg::TelemetryRowPubSubType>(nd::kTelemetryTopic, nd::Role::kRecord);
     auto* sensor = probe.reader<msg::LegSensorPubSubType>(nd::leg_sensor_topic(0), nd::Role::kTick);
     ASSERT_TRUE(stop && command && telemetry && sensor);
@@ -404,9 +405,9 @@ TEST(Security, LfLegIdentityCannotWriteTheRfCommand) {
     ASSERT_NE(p.p, nullptr) << "the real LF identity was refused";
     EXPECT_NE(p.writer<msg::ProcessStatusPubSubType>(nd::kStatusTopic, nd::Role::kControl), nullptr)
         << "LF may write run/status";
-    EXPECT_EQ(p.writer<msg::LegCommandPubSubType>(nd::leg_command_topic(0), nd::Role::kTickLive), nullptr)
+    EXPECT_EQ(p.writer<msg::LegCommandPubSubType>(nd::leg_command_topic(0), nd::Role::kTick), nullptr)
         << "LF made a writer of leg/RF/command";
-    EXPECT_EQ(p.writer<msg::LegCommandPubSubType>(nd::leg_command_topic(3), nd::Role::kTickLive), nullptr)
+    EXPECT_EQ(p.writer<msg::LegCommandPubSubType>(nd::leg_command_topic(3), nd::Role::kTick), nullptr)
         << "LF made a writer of leg/LH/command";
   }
   const nd::SecurityFiles forged_files = forged_lf({"leg/RF/command"});
@@ -423,7 +424,7 @@ TEST(Security, LfLegIdentityCannotWriteTheRfCommand) {
   ASSERT_TRUE(running(orch)) << "the run ended before the intruder joined: " << slurp(orch.out);
   Probe forged(domain, "leg_LF_forged", forged_files);
   ASSERT_NE(forged.p, nullptr);
-  auto* command = forged.writer<msg::LegCommandPubSubType>(nd::leg_command_topic(0), nd::Role::kTickLive);
+  auto* command = forged.writer<msg::LegCommandPubSubType>(nd::leg_command_topic(0), nd::Role::kTick);
   ASSERT_NE(command, nullptr) << "the forged permissions did not even pass the probe's own check";
   int matched = 0;
   int refusals_during_run = 0;

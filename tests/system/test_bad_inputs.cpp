@@ -141,9 +141,9 @@ class Intruder {
       : node_("intruder", domain),
         status_(node_.reader(node_.topic<msg::ProcessStatusPubSubType>(ndds::kStatusTopic), ndds::Role::kControl)),
         sensor_in_(node_.reader(node_.topic<msg::LegSensorPubSubType>(ndds::leg_sensor_topic(0)), ndds::Role::kTick)),
-        command_(node_.writer(node_.topic<msg::LegCommandPubSubType>(ndds::leg_command_topic(0)), ndds::Role::kTickLive)),
+        command_(node_.writer(node_.topic<msg::LegCommandPubSubType>(ndds::leg_command_topic(0)), ndds::Role::kTick)),
         sensor_(node_.writer(node_.topic<msg::LegSensorPubSubType>(ndds::leg_sensor_topic(0)), ndds::Role::kTick)),
-        reflex_(node_.writer(node_.topic<msg::ReflexCommandPubSubType>(ndds::reflex_topic(0)), ndds::Role::kTickLive)),
+        reflex_(node_.writer(node_.topic<msg::ReflexCommandPubSubType>(ndds::reflex_topic(0)), ndds::Role::kTick)),
         body_(node_.writer(node_.topic<msg::BodyStatePubSubType>(ndds::kBodyStateTopic), ndds::Role::kTick)) {}
 
   // The nonce of the run once the simulator says it runs it (0 until then): its RUNNING status comes before its
@@ -356,8 +356,8 @@ namespace {
 // Leg RF's controller played by the test: it says READY and RUNNING as a leg does (and reads its reflex, unused),
 // and answers every tick the simulator sends RF. With `bad` its answers are bad by design: non-finite set points
 // at every fifth tick, set points far beyond every joint's range at the next, and before each answer a stale
-// command of three ticks before; else each holds the leg where it is. With a `silence`, it asserts its command
-// writer's liveliness not at all before the run's START and for that long after it (a leg frozen as the run
+// command of three ticks before; else each holds the leg where it is. With a `silence`, it asserts its
+// liveliness (leg/RF/alive) not at all before the run's START and for that long after it (a leg frozen as the run
 // starts).
 class PlayedLeg {
  public:
@@ -367,8 +367,9 @@ class PlayedLeg {
         node_("leg_RF", domain),
         control_(node_.reader(node_.topic<msg::RunControlPubSubType>(ndds::kControlTopic), ndds::Role::kControl)),
         sensor_(node_.reader(node_.topic<msg::LegSensorPubSubType>(ndds::leg_sensor_topic(0)), ndds::Role::kTick)),
-        command_(node_.writer(node_.topic<msg::LegCommandPubSubType>(ndds::leg_command_topic(0)), ndds::Role::kTickLive)),
-        reflex_(node_.reader(node_.topic<msg::ReflexCommandPubSubType>(ndds::reflex_topic(0)), ndds::Role::kTickLive)),
+        command_(node_.writer(node_.topic<msg::LegCommandPubSubType>(ndds::leg_command_topic(0)), ndds::Role::kTick)),
+        alive_(node_.writer(node_.topic<msg::AliveTokenPubSubType>(ndds::leg_alive_topic(0)), ndds::Role::kAlive)),
+        reflex_(node_.reader(node_.topic<msg::ReflexCommandPubSubType>(ndds::reflex_topic(0)), ndds::Role::kTick)),
         status_(node_, "leg_RF") {}
 
   long nonfinite = 0, beyond = 0, stale = 0;  // of each kind, sent
@@ -382,7 +383,7 @@ class PlayedLeg {
     }
     const bool silent = silence_.count() > 0 && (run_ == 0 || now - started_ < silence_);
     if (ready_ && !silent && now - last_assert_ >= ndds::kLivelinessAssertPeriod) {
-      command_->assert_liveliness();
+      alive_->assert_liveliness();
       last_assert_ = now;
     }
     msg::RunControl c;
@@ -432,6 +433,7 @@ class PlayedLeg {
   ndds::fdds::DataReader* control_;
   ndds::fdds::DataReader* sensor_;
   ndds::fdds::DataWriter* command_;
+  ndds::fdds::DataWriter* alive_;
   ndds::fdds::DataReader* reflex_;  // not used: the body reflex is ready once every leg reads its reflex
   ndds::StatusPublisher status_;
   bool ready_ = false;

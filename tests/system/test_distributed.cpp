@@ -288,7 +288,8 @@ class DiscoveryWatcher : public eprosima::fastdds::dds::DomainParticipantListene
 }  // namespace
 
 // Decoupling, from DDS discovery itself: each leg controller's readers are its own leg's sensor and reflex
-// topics and the run control, and it writes only its own command and its status.
+// topics, the body reflex's liveliness and the run control, and it writes only its own command, its own
+// liveliness and its status. No leg reads anything of another leg.
 TEST(Distributed, EachLegSubscribesOnlyToItsOwnTopics) {
   namespace fdds = eprosima::fastdds::dds;
   const int domain = test_domain();
@@ -305,10 +306,10 @@ TEST(Distributed, EachLegSubscribesOnlyToItsOwnTopics) {
                                                            fdds::PARTICIPANT_QOS_DEFAULT, &watcher);
   ASSERT_NE(p, nullptr);
   const std::map<std::string, std::pair<std::set<std::string>, std::set<std::string>>> expected{
-      {"leg_RF", {{"leg/RF/sensor", "reflex/RF", "run/control"}, {"leg/RF/command", "run/status"}}},
-      {"leg_RH", {{"leg/RH/sensor", "reflex/RH", "run/control"}, {"leg/RH/command", "run/status"}}},
-      {"leg_LF", {{"leg/LF/sensor", "reflex/LF", "run/control"}, {"leg/LF/command", "run/status"}}},
-      {"leg_LH", {{"leg/LH/sensor", "reflex/LH", "run/control"}, {"leg/LH/command", "run/status"}}},
+      {"leg_RF", {{"leg/RF/sensor", "reflex/RF", "body_reflex/alive", "run/control"}, {"leg/RF/command", "leg/RF/alive", "run/status"}}},
+      {"leg_RH", {{"leg/RH/sensor", "reflex/RH", "body_reflex/alive", "run/control"}, {"leg/RH/command", "leg/RH/alive", "run/status"}}},
+      {"leg_LF", {{"leg/LF/sensor", "reflex/LF", "body_reflex/alive", "run/control"}, {"leg/LF/command", "leg/LF/alive", "run/status"}}},
+      {"leg_LH", {{"leg/LH/sensor", "reflex/LH", "body_reflex/alive", "run/control"}, {"leg/LH/command", "leg/LH/alive", "run/status"}}},
   };
   // Wait until discovery has reported every process's endpoints (or 15 s).
   const auto deadline = std::chrono::steady_clock::now() + 15s;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -16,6 +17,7 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
@@ -32,6 +34,8 @@ namespace fdds = eprosima::fastdds::dds;
 std::string leg_sensor_topic(int leg);   // leg/RF/sensor
 std::string leg_command_topic(int leg);  // leg/RF/command
 std::string reflex_topic(int leg);       // reflex/RF
+std::string leg_alive_topic(int leg);    // leg/RF/alive
+inline const char* kReflexAliveTopic = "body_reflex/alive";
 inline const char* kBodyStateTopic = "body/state";
 inline const char* kControlTopic = "run/control";
 inline const char* kStatusTopic = "run/status";
@@ -40,15 +44,15 @@ inline const char* kEventTopic = "run/event";
 
 // The roles a topic plays, each with its QoS (dds.cpp says why).
 enum class Role {
-  kTick,      // per-tick data on the control path (sensors, body state)
-  kTickLive,  // per-tick data whose writer's loss must be seen fast (leg commands, reflexes)
-  kControl,   // run control and process status: the latest state, also for late joiners
-  kRecord,    // telemetry rows and events: every sample, none lost
+  kTick,     // per-tick data on the control path (sensors, body state, leg commands, reflexes)
+  kAlive,    // no data: the writer's liveliness says its process is alive (leg/<L>/alive, body_reflex/alive)
+  kControl,  // run control and process status: the latest state, also for late joiners
+  kRecord,   // telemetry rows and events: every sample, none lost
 };
 
-// Liveliness lease of kTickLive writers: a SIGKILLed leg is seen lost within this (plus one announcement).
+// Liveliness lease of kAlive writers: a SIGKILLed leg is seen lost within this (plus one announcement).
 constexpr std::chrono::milliseconds kLivelinessLease{200};
-// How often a live writer asserts itself when it has nothing to write (idle in lockstep, between runs).
+// How often a process asserts its kAlive writer.
 constexpr std::chrono::milliseconds kLivelinessAssertPeriod{50};
 
 fdds::DataWriterQos writer_qos(Role role);
@@ -151,10 +155,34 @@ bool wait_for_data(fdds::WaitSet& ws, std::chrono::milliseconds timeout);
 // Attaches a reader's DATA_AVAILABLE status condition to a wait set.
 void attach_data_available(fdds::WaitSet& ws, fdds::DataReader* reader);
 
+// Calls `on_data` with the reader on the thread that received a sample of it (Fast DDS's receive thread), for each
+// sample that comes, in place of waking another thread: one wake-up less per sample; and `on_alive` with the number of
+// alive writers whenever that changes (kAlive topics). Either may be empty. Fast DDS holds the reader's lock while it calls them:
+// they take from their own reader only, and call nothing that waits on a lock that another thread may hold
+// while it calls into Fast DDS (docs/performance.md, "Answering in the reader's thread").
+class DataCallback : public fdds::DataReaderListener {
+ public:
+  explicit DataCallback(std::function<void(fdds::DataReader*)> on_data, std::function<void(int)> on_alive = {})
+      : on_data_(std::move(on_data)), on_alive_(std::move(on_alive)) {}
+  void on_data_available(fdds::DataReader* reader) override {
+    if (on_data_) on_data_(reader);
+  }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
+    if (on_alive_) on_alive_(s.alive_count);
+  }
+  // Makes this the listener of `reader` (its DATA_AVAILABLE status if on_data is set, LIVELINESS_CHANGED if
+  // on_alive is).
+  void listen(fdds::DataReader* reader);
+
+ private:
+  std::function<void(fdds::DataReader*)> on_data_;
+  std::function<void(int)> on_alive_;
+};
+
 // Number of writers matched with a reader, and of readers matched with a writer.
 int matched_writers(fdds::DataReader* reader);
 int matched_readers(fdds::DataWriter* writer);
-// Number of matched writers whose liveliness is currently asserted (kTickLive topics).
+// Number of matched writers whose liveliness is currently asserted (kAlive topics).
 int alive_writers(fdds::DataReader* reader);
 // A reader's liveliness status as a process's log gives it: "alive 0, not alive 1 (of 1 matched)".
 std::string liveliness_detail(fdds::DataReader* reader);

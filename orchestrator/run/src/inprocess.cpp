@@ -41,6 +41,9 @@ class DirectTransport : public TickTransport {
       const LegOutput out = legs_[i]->step(in);
       report_[i] = {out.gamma1, out.o1, out.o2, out.fe, out.q_cmd, in.rfx_hip2, in.rfx_knee};
     }
+  }
+
+  void send_body(std::uint32_t, const sim::PlantSensors& sensors) override {
     ReflexInput ri;
     ri.roll = sensors.body.roll;
     ri.pitch = sensors.body.pitch;
@@ -59,7 +62,7 @@ class DirectTransport : public TickTransport {
     }
   }
 
-  void wait_for_commands(std::chrono::milliseconds) override {}
+  void wait_for_commands(std::uint32_t, const std::array<bool, kLegCount>&, std::chrono::milliseconds) override {}
   void resend(std::size_t) override {}
   bool leg_alive(std::size_t leg) override { return legs_[leg] != nullptr; }
   bool reflex_alive() override { return reflex_alive_; }
