@@ -233,13 +233,7 @@ class SimulatorProcess : public TickTransport {
   void send(std::uint32_t tick, const sim::PlantSensors& s) override {
     plant_time_ = s.t;
     publish_sensors(s, tick);
-    body_due_ = body_state(s, tick);
-    body_sent_ = false;
     latency_.fill(LegLatency{});
-  }
-  void send_body(std::uint32_t, const sim::PlantSensors&) override {
-    if (!body_sent_) body_->write(&body_due_);
-    body_sent_ = true;
   }
   void take(std::uint32_t tick, std::array<bool, kLegCount>& got, std::array<sim::LegSetPoint, kLegCount>& set,
             std::array<LegReport, kLegCount>& reports) override {
@@ -255,10 +249,8 @@ class SimulatorProcess : public TickTransport {
   }
   void resend(std::size_t leg) override {
     sensor_[leg]->write(&last_sensor_[leg]);
-    // This tick's body state too, sooner than it would go: a leg may be waiting for a reflex that a restarted body
-    // reflex never saw, and goes on without it once it holds a newer one.
-    body_->write(&body_due_);
-    body_sent_ = true;
+    // The body state too: a leg may be waiting for a reflex that a restarted body reflex never saw.
+    body_->write(&last_body_);
   }
   bool leg_alive(std::size_t leg) override { return dds::alive_writers(alive_[leg]) > 0; }
   bool reflex_alive() override { return dds::alive_writers(reflex_alive_) > 0; }
@@ -275,6 +267,8 @@ class SimulatorProcess : public TickTransport {
   }
   LegLatency latency(std::size_t leg) const override { return latency_[leg]; }
 
+  // The legs' sensors first (they are on the tick's critical path), then the body state for the reflex, whose
+  // answer is only needed at the next tick.
   void publish_sensors(const sim::PlantSensors& s, std::uint32_t tick) {
     const std::uint8_t phase = s.held ? msg::PHASE_HELD : msg::PHASE_RUNNING;
     const std::int64_t stamp = monotonic_ns();
@@ -295,10 +289,6 @@ class SimulatorProcess : public TickTransport {
       sensor_[i]->write(&m);
       last_sensor_[i] = m;
     }
-  }
-
-  msg::BodyState body_state(const sim::PlantSensors& s, std::uint32_t tick) const {
-    const std::uint8_t phase = s.held ? msg::PHASE_HELD : msg::PHASE_RUNNING;
     msg::BodyState b;
     b.run(run_);
     b.tick(tick);
@@ -312,7 +302,8 @@ class SimulatorProcess : public TickTransport {
     b.yaw(s.body.yaw);
     b.vx(s.body.vx);
     for (std::size_t i = 0; i < kLegCount; ++i) b.grf()[i] = s.legs[i].grf;
-    return b;
+    body_->write(&b);
+    last_body_ = b;
   }
 
   // One controller per leg: the writer of the leg's commands used is the leg's owner. A command from another
@@ -432,8 +423,7 @@ class SimulatorProcess : public TickTransport {
   dds::fdds::WaitSet control_ws_;
   std::uint64_t run_ = 0;
   std::array<msg::LegSensor, kLegCount> last_sensor_{};  // this tick's samples, for a resend
-  msg::BodyState body_due_;  // this tick's body state, sent once the commands are in (or with a resend)
-  bool body_sent_ = false;
+  msg::BodyState last_body_;
   std::array<LegLatency, kLegCount> latency_{};  // of this tick's commands
   std::array<long, kLegCount> newest_command_{};  // the tick of each leg's newest command used (-1: none yet)
   long reflex_tick_ = -1;  // the newest tick the body reflex has answered (seen on reflex/LH)

@@ -124,7 +124,6 @@ class Loop {
       }
       for (std::size_t i = 0; i < kLegCount; ++i)
         if (alive_[i] && !got[i]) ++st.late;  // realtime: the newest command it has is used instead
-      tr_.send_body(tick, sensors);
 
       const double loop_us =
           policy_.measure_loop ? std::chrono::duration<double, std::micro>(t_all - t_pub).count() : 0.0;

@@ -41,9 +41,6 @@ class DirectTransport : public TickTransport {
       const LegOutput out = legs_[i]->step(in);
       report_[i] = {out.gamma1, out.o1, out.o2, out.fe, out.q_cmd, in.rfx_hip2, in.rfx_knee};
     }
-  }
-
-  void send_body(std::uint32_t, const sim::PlantSensors& sensors) override {
     ReflexInput ri;
     ri.roll = sensors.body.roll;
     ri.pitch = sensors.body.pitch;

@@ -4,14 +4,12 @@
 //      the tick until the fault has taken effect (the process seen lost, or back);
 //   2. follows the liveliness of the legs and the reflex (events leg_lost, leg_rejoined, reflex_lost,
 //      reflex_rejoined; a lost leg goes limp under lost_leg_policy = limp, else keeps its last set point);
-//   3. sends the plant's sensors of tick n to the legs, and collects the legs' commands of tick n: lockstep
-//      waits for every live leg (sending a silent one its sensors again), realtime takes what has come by the
-//      tick's deadline and counts the late legs;
-//   4. sends tick n's body state to the body reflex, records tick n (sensors, liveliness, the legs' reports) and
-//      steps the plant one control period.
+//   3. sends the plant's sensors of tick n to the legs and the body reflex, and collects the legs' commands of
+//      tick n: lockstep waits for every live leg (sending a silent one its sensors again), realtime takes what
+//      has come by the tick's deadline and counts the late legs;
+//   4. records tick n (sensors, liveliness, the legs' reports) and steps the plant one control period.
 // The reflex's one-tick delay is the transport's: the body reflex answers tick n, and the legs use that answer
-// at tick n + 1. Since that answer is needed only then, the body state goes out once tick n's commands are in:
-// over DDS the body reflex then computes and answers while the plant steps, not while the legs answer.
+// at tick n + 1.
 #pragma once
 
 #include <array>
@@ -35,10 +33,8 @@ TelemetryRecord make_record(long tick, const sim::PlantSensors& s, const std::ar
 class TickTransport {
  public:
   virtual ~TickTransport() = default;
-  // Tick n's sensors to every leg.
+  // Tick n's sensors to every leg, and the body state to the reflex.
   virtual void send(std::uint32_t tick, const sim::PlantSensors& s) = 0;
-  // Tick n's body state to the body reflex, once the legs' commands of tick n are in (or late).
-  virtual void send_body(std::uint32_t tick, const sim::PlantSensors& s) = 0;
   // Takes the commands that have come: those of `tick` set got[i] (once); the newest command of any tick up to
   // `tick` is leg i's set point and report.
   virtual void take(std::uint32_t tick, std::array<bool, kLegCount>& got, std::array<sim::LegSetPoint, kLegCount>& set,
