@@ -42,7 +42,7 @@ class ReflexProcess {
     auto last_assert = std::chrono::steady_clock::now();
     bool ready = false;
     while (!stop_requested() && !finished_) {
-      dds::wait_for_data(ws_, 50ms);
+      dds::wait_for_data(ws_, dds::kLivelinessAssertPeriod / 2);
       const auto now = std::chrono::steady_clock::now();
       if (now - last_assert >= dds::kLivelinessAssertPeriod) {
         alive_->assert_liveliness();  // alive for the simulator and the legs while this thread runs

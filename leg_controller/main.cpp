@@ -48,7 +48,7 @@ class LegProcess {
     publish_status(msg::STATUS_STARTING, "");
     auto last_assert = std::chrono::steady_clock::now();
     while (!stop_requested() && !finished_) {
-      dds::wait_for_data(ws_, 50ms);
+      dds::wait_for_data(ws_, dds::kLivelinessAssertPeriod / 2);
       const auto now = std::chrono::steady_clock::now();
       const bool reflex_alive = dds::alive_writers(reflex_alive_) > 0;
       // Ready once matched with the simulator and once the body reflex's writer is alive as this leg sees it (in

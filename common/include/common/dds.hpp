@@ -52,8 +52,10 @@ enum class Role {
 
 // Liveliness lease of kAlive writers: a SIGKILLed leg is seen lost within this (plus one announcement).
 constexpr std::chrono::milliseconds kLivelinessLease{200};
-// How often a process asserts its kAlive writer.
-constexpr std::chrono::milliseconds kLivelinessAssertPeriod{50};
+// How often a process asserts its kAlive writer: 10 times a lease. An assertion is one datagram, never repaired, so a
+// lossy link lapses a live process only after about 8 lost in a row (at 50 ms, 2 or 3 lost in a row did it under 5 %
+// loss: docs/performance.md, "Liveliness on its own topics"). The main loops wake at half this period.
+constexpr std::chrono::milliseconds kLivelinessAssertPeriod{20};
 
 fdds::DataWriterQos writer_qos(Role role);
 fdds::DataReaderQos reader_qos(Role role);
