@@ -4,7 +4,6 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
-#include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -41,7 +40,6 @@ class LegProcess {
     // reader's thread"): no other thread is woken for it.
     on_sensor_.listen(sensor_);
     on_reflex_.listen(reflex_);
-    on_reflex_alive_.listen(reflex_alive_);
   }
 
   int run() {
@@ -78,7 +76,7 @@ class LegProcess {
       take_control();
       // A sample left waiting for a reflex that will not come (the body reflex lost), or that came before this
       // leg was ready: answered here.
-      answer_now([] { return false; });
+      answer_now([] { return false; }, reflex_alive);
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -131,34 +129,37 @@ class LegProcess {
 
   // The tick's work, on the thread that received a sensor or reflex sample. Fast DDS holds that reader's lock
   // while it calls here, and another receive thread may hold the other's: each callback takes from its own reader
-  // only, before it takes our lock, and the reflex's liveliness comes in by its own callback. The main thread never
-  // holds our lock while it calls into Fast DDS.
+  // only, and asks the body reflex's liveliness (of a reader no thread calls back from), before it takes our lock.
+  // The main thread never holds our lock while it calls into Fast DDS.
   void on_sensor() {
     std::vector<msg::LegSensor> got;
     msg::LegSensor s;
     while (dds::take_one(sensor_, s)) got.push_back(s);
-    answer_now([&] { return take_sensors(got); });
+    answer_now([&] { return take_sensors(got); }, dds::alive_writers(reflex_alive_) > 0);
   }
   void on_reflex() {
     std::vector<msg::ReflexCommand> got;
     msg::ReflexCommand r;
     while (dds::take_one(reflex_, r)) got.push_back(r);
-    answer_now([&] {
-      take_reflexes(got);
-      return false;
-    });
+    answer_now(
+        [&] {
+          take_reflexes(got);
+          return false;
+        },
+        dds::alive_writers(reflex_alive_) > 0);
   }
   // Under our lock: `take` (true if the last command is to be sent again), then the waiting sensor sample
-  // answered if its reflex is in; the commands are written once the lock is released.
+  // answered if its reflex is in (or will not come: the body reflex not alive); the commands are written once the
+  // lock is released.
   template <class Take>
-  void answer_now(Take&& take) {
+  void answer_now(Take&& take, bool reflex_alive) {
     std::optional<msg::LegCommand> out, repeat;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (closing_) return;
       if (take()) repeat = last_command_;
       if (ready_ && pending_) {
-        out = answer(*pending_, reflex_alive_count_ > 0);
+        out = answer(*pending_, reflex_alive);
         if (out) pending_.reset();
       }
     }
@@ -253,10 +254,8 @@ class LegProcess {
   // thread, which runs until node_ is gone, finds them (it does nothing once closing_).
   std::mutex mutex_;
   bool closing_ = false;
-  std::atomic<int> reflex_alive_count_{0};  // alive writers of body_reflex/alive, as its reader's callback last said
   dds::DataCallback on_sensor_{[this](dds::fdds::DataReader*) { on_sensor(); }};
   dds::DataCallback on_reflex_{[this](dds::fdds::DataReader*) { on_reflex(); }};
-  dds::DataCallback on_reflex_alive_{{}, [this](int alive) { reflex_alive_count_ = alive; }};
 
   int leg_;
   std::string name_;

@@ -380,10 +380,7 @@ void attach_data_available(fdds::WaitSet& ws, fdds::DataReader* reader) {
 }
 
 void DataCallback::listen(fdds::DataReader* reader) {
-  fdds::StatusMask mask = fdds::StatusMask::none();
-  if (on_data_) mask << fdds::StatusMask::data_available();
-  if (on_alive_) mask << fdds::StatusMask::liveliness_changed();
-  if (reader->set_listener(this, mask) != ReturnCode_t::RETCODE_OK)
+  if (reader->set_listener(this, fdds::StatusMask::data_available()) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("cannot set the listener of the reader on " + reader->get_topicdescription()->get_name());
 }
 

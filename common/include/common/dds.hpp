@@ -158,27 +158,18 @@ bool wait_for_data(fdds::WaitSet& ws, std::chrono::milliseconds timeout);
 void attach_data_available(fdds::WaitSet& ws, fdds::DataReader* reader);
 
 // Calls `on_data` with the reader on the thread that received a sample of it (Fast DDS's receive thread), for each
-// sample that comes, in place of waking another thread: one wake-up less per sample; and `on_alive` with the number of
-// alive writers whenever that changes (kAlive topics). Either may be empty. Fast DDS holds the reader's lock while it calls them:
-// they take from their own reader only, and call nothing that waits on a lock that another thread may hold
-// while it calls into Fast DDS (docs/performance.md, "Answering in the reader's thread").
+// sample that comes, in place of waking another thread: one wake-up less per sample. Fast DDS holds the reader's
+// lock while it calls it: it takes from its own reader only, and calls nothing that waits on a lock that another
+// thread may hold while it calls into Fast DDS (docs/performance.md, "Answering in the reader's thread").
 class DataCallback : public fdds::DataReaderListener {
  public:
-  explicit DataCallback(std::function<void(fdds::DataReader*)> on_data, std::function<void(int)> on_alive = {})
-      : on_data_(std::move(on_data)), on_alive_(std::move(on_alive)) {}
-  void on_data_available(fdds::DataReader* reader) override {
-    if (on_data_) on_data_(reader);
-  }
-  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
-    if (on_alive_) on_alive_(s.alive_count);
-  }
-  // Makes this the listener of `reader` (its DATA_AVAILABLE status if on_data is set, LIVELINESS_CHANGED if
-  // on_alive is).
+  explicit DataCallback(std::function<void(fdds::DataReader*)> on_data) : on_data_(std::move(on_data)) {}
+  void on_data_available(fdds::DataReader* reader) override { on_data_(reader); }
+  // Makes this the listener of `reader`'s DATA_AVAILABLE status.
   void listen(fdds::DataReader* reader);
 
  private:
   std::function<void(fdds::DataReader*)> on_data_;
-  std::function<void(int)> on_alive_;
 };
 
 // Number of writers matched with a reader, and of readers matched with a writer.
