@@ -54,10 +54,7 @@ class ReflexProcess {
       }
       take_control();
     }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      closing_ = true;  // the reader's thread touches nothing more
-    }
+    on_body_.close();  // the reader's thread touches nothing more
     if (!failed_) status_.publish(msg::STATUS_STOPPED, run_);  // a FAILED status stays the last word
     if (!failed_) dds::linger_until_unmatched(control_, dds::kLingerAfterStop);  // the orchestrator leaves first
     return failed_ ? 1 : 0;
@@ -107,7 +104,6 @@ class ReflexProcess {
     std::vector<std::array<msg::ReflexCommand, kLegCount>> out;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (closing_) return;
       for (const auto& s : got)
         if (s.run() == run_ && reflex_net_ && s.tick() < ticks_ && answer(s))  // not another run's, nor beyond its end
           out.push_back(last_);
@@ -139,10 +135,9 @@ class ReflexProcess {
     return true;
   }
 
-  // Shared with the reader's thread, under mutex_; declared before node_, so that thread (which runs until node_ is
-  // gone) finds them, and does nothing once closing_.
+  // Shared with the reader's thread, under mutex_. The callback is declared before node_, which it touches until
+  // closed.
   std::mutex mutex_;
-  bool closing_ = false;
   dds::DataCallback on_body_{[this](dds::fdds::DataReader*) { on_body(); }};
 
   dds::Node node_;

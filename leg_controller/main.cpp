@@ -78,10 +78,8 @@ class LegProcess {
       // leg was ready: answered here.
       answer_now([] { return false; }, reflex_alive);
     }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      closing_ = true;  // the reader's thread touches nothing more
-    }
+    on_sensor_.close();  // the readers' threads touch nothing more
+    on_reflex_.close();
     if (!failed_) publish_status(msg::STATUS_STOPPED, "");  // a FAILED status stays the last word
     // The orchestrator leaves first (common/dds.hpp).
     if (finished_ && !failed_) dds::linger_until_unmatched(control_, dds::kLingerAfterStop);
@@ -156,7 +154,6 @@ class LegProcess {
     std::optional<msg::LegCommand> out, repeat;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (closing_) return;
       if (take()) repeat = last_command_;
       if (ready_ && pending_) {
         out = answer(*pending_, reflex_alive);
@@ -250,10 +247,9 @@ class LegProcess {
     return c;
   }
 
-  // What the readers' thread shares with the main thread, under mutex_. Declared before node_, so that a reader's
-  // thread, which runs until node_ is gone, finds them (it does nothing once closing_).
+  // What the readers' threads share with the main thread, under mutex_. The callbacks are declared before node_,
+  // which they touch until closed.
   std::mutex mutex_;
-  bool closing_ = false;
   dds::DataCallback on_sensor_{[this](dds::fdds::DataReader*) { on_sensor(); }};
   dds::DataCallback on_reflex_{[this](dds::fdds::DataReader*) { on_reflex(); }};
 

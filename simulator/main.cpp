@@ -68,8 +68,7 @@ class SimulatorProcess : public TickTransport {
     dds::attach_data_available(control_ws_, control_);
   }
   ~SimulatorProcess() override {
-    std::lock_guard<std::mutex> lock(inbox_mutex_);
-    closing_ = true;  // the readers' thread touches nothing more
+    for (auto& c : on_command_) c->close();  // the readers' thread touches nothing more
   }
 
   int run() {
@@ -340,7 +339,6 @@ class SimulatorProcess : public TickTransport {
     bool wake = false;
     {
       std::lock_guard<std::mutex> lock(inbox_mutex_);
-      if (closing_) return;
       auto& in = inbox_[leg];
       in.insert(in.end(), got.begin(), got.end());
       wake = awaited_[leg] && all_awaited_in();
@@ -393,8 +391,7 @@ class SimulatorProcess : public TickTransport {
   }
 
   // The legs' commands as their readers' thread took them, under inbox_mutex_ (with what the main thread waits
-  // for). Declared before node_, so that thread (which runs until node_ is gone) finds them, and does nothing
-  // once closing_.
+  // for). Declared before node_: the callbacks touch them until closed.
   struct Received {
     msg::LegCommand command;
     dds::fdds::InstanceHandle_t writer;
@@ -402,7 +399,6 @@ class SimulatorProcess : public TickTransport {
   };
   std::mutex inbox_mutex_;
   std::condition_variable inbox_cv_;
-  bool closing_ = false;
   std::array<std::vector<Received>, kLegCount> inbox_;
   std::uint32_t awaited_tick_ = 0;
   std::array<bool, kLegCount> awaited_{};  // the legs whose command of awaited_tick_ the main thread waits for

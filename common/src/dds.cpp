@@ -379,6 +379,23 @@ void attach_data_available(fdds::WaitSet& ws, fdds::DataReader* reader) {
   ws.attach_condition(c);
 }
 
+void DataCallback::on_data_available(fdds::DataReader* reader) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (closed_) return;
+    ++running_;
+  }
+  on_data_(reader);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (--running_ == 0) idle_.notify_all();
+}
+
+void DataCallback::close() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  closed_ = true;
+  idle_.wait(lock, [this] { return running_ == 0; });
+}
+
 void DataCallback::listen(fdds::DataReader* reader) {
   if (reader->set_listener(this, fdds::StatusMask::data_available()) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("cannot set the listener of the reader on " + reader->get_topicdescription()->get_name());

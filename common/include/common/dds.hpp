@@ -4,9 +4,11 @@
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -161,15 +163,23 @@ void attach_data_available(fdds::WaitSet& ws, fdds::DataReader* reader);
 // sample that comes, in place of waking another thread: one wake-up less per sample. Fast DDS holds the reader's
 // lock while it calls it: it takes from its own reader only, and calls nothing that waits on a lock that another
 // thread may hold while it calls into Fast DDS (docs/performance.md, "Answering in the reader's thread").
+// close() ends the calls: once it returns no call is running and none starts, so a process may delete the entities
+// `on_data` touches (its writers, other readers). It must not be called by a thread that a running `on_data` waits
+// for (one holding a lock `on_data` takes).
 class DataCallback : public fdds::DataReaderListener {
  public:
   explicit DataCallback(std::function<void(fdds::DataReader*)> on_data) : on_data_(std::move(on_data)) {}
-  void on_data_available(fdds::DataReader* reader) override { on_data_(reader); }
+  void on_data_available(fdds::DataReader* reader) override;
   // Makes this the listener of `reader`'s DATA_AVAILABLE status.
   void listen(fdds::DataReader* reader);
+  void close();
 
  private:
   std::function<void(fdds::DataReader*)> on_data_;
+  std::mutex mutex_;
+  std::condition_variable idle_;
+  bool closed_ = false;
+  int running_ = 0;  // calls of on_data_ under way
 };
 
 // Number of writers matched with a reader, and of readers matched with a writer.
