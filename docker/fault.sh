@@ -48,31 +48,39 @@ done
 say() { echo "fault.sh: $*" >&2; }
 started_at=$(date +%s)
 
-# The orchestrator's container: waits (up to 5 min) for it to be created; "" if it never was.
+# Whether the orchestrator is still running; it waits (up to 5 min) for its container, or task, to be created.
+# Under Swarm the answer is the orchestrator's task state, as the manager keeps it (the state swarm_run.sh waits
+# on): a container's state, read while Swarm is still creating it, once ended the watch before the run began.
 orchestrator_id=""
+not_created_yet() {
+  [ $(($(date +%s) - started_at)) -lt 300 ] && return 0
+  say "no orchestrator ${stack:+task in stack '$stack'}${stack:-container in project '$project'} after 300 s"
+  return 1
+}
 orchestrator_running() {
+  if [ -n "$stack" ]; then
+    local task state
+    task=$(task_of orchestrator)
+    if [ -z "$task" ]; then  # none yet, or none any more (the stack was removed)
+      [ -z "$orchestrator_id" ] || return 1
+      not_created_yet
+      return
+    fi
+    orchestrator_id=$task
+    state=$(docker inspect -f '{{.Status.State}}' "$task" 2>/dev/null || echo unknown)
+    case "$state" in
+      new|pending|assigned|accepted|preparing|ready|starting|running|unknown) return 0 ;;
+    esac
+    return 1
+  fi
   if [ -z "$orchestrator_id" ]; then
     orchestrator_id=$(container_of orchestrator)
-    if [ -z "$orchestrator_id" ]; then
-      [ $(($(date +%s) - started_at)) -lt 300 ] && return 0  # not created yet: keep waiting
-      say "no orchestrator container in ${stack:+stack '$stack'}${stack:-project '$project'} after 300 s"
-      return 1
-    fi
+    [ -n "$orchestrator_id" ] || { not_created_yet; return; }
   fi
   # One read of the state: two reads (Running, then Status) race a container going from created to running.
   case "$(docker inspect -f '{{.State.Status}}' "$orchestrator_id" 2>/dev/null)" in
     created|running|restarting) return 0 ;;
   esac
-  # Under Swarm a failed task is replaced by a new container: follow it rather than the one that ended.
-  if [ -n "$stack" ]; then
-    local newer
-    newer=$(container_of orchestrator)
-    if [ -n "$newer" ] && [ "$newer" != "$orchestrator_id" ]; then
-      orchestrator_id=$newer
-      orchestrator_running
-      return
-    fi
-  fi
   return 1
 }
 

@@ -42,6 +42,8 @@ container_of() {
   docker ps -aq --filter "label=com.docker.compose.project=$project" --filter "label=com.docker.compose.service=$1" |
     head -n 1
 }
+# A stack's service: its newest task's id ("" if it has none yet).
+task_of() { docker service ps -q --no-trunc "${stack}_$1" 2>/dev/null | head -n 1; }
 # The project's running containers.
 running_containers() { docker ps -q --filter "label=com.docker.compose.project=$project"; }
 

@@ -67,9 +67,6 @@ export_run_env swarm_run.sh swarm
 
 fault_pid=""
 log_pid=""
-task_of() {  # service: its newest task's id
-  docker service ps -q --no-trunc "${stack}_$1" 2>/dev/null | head -n 1
-}
 finish() {
   local rc=$?
   trap - EXIT INT TERM
