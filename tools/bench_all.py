@@ -104,9 +104,11 @@ class Bench:
                 "full": value("full lockstep tick over DDS"),
                 "ratio": value("full tick / floor")}
 
-    def rate(self):
+    def rate(self, rt_priority=0):
         argv = [self.orc, "bench", "rate", "--duration", str(self.args.rate_duration), "--steps", str(self.args.rate_steps)]
-        out = self.command(argv, "bench rate")
+        if rt_priority:
+            argv += ["--rt-priority", str(rt_priority)]
+        out = self.command(argv, "bench rate" + (f" --rt-priority {rt_priority}" if rt_priority else ""))
         if out is None:
             return None
         m = re.search(r"highest rate without a late command: (\d+) Hz", out)
@@ -184,6 +186,14 @@ def measure(b):
     clean = b.rate()
     row("highest realtime rate without a late command", ">= 250 Hz", None if clean is None else f"{clean:.0f} Hz",
         None if clean is None else clean >= 250, "-", f"`orchestrator bench rate --duration {a.rate_duration:.0f}`")
+    if b.can_use_rt_priority():
+        clean = b.rate(rt_priority=20)
+        row("the same with `--rt-priority 20`", ">= 250 Hz", None if clean is None else f"{clean:.0f} Hz",
+            None if clean is None else clean >= 250, "-",
+            f"`orchestrator bench rate --duration {a.rate_duration:.0f} --rt-priority 20`")
+    else:
+        rows.append(("the same with `--rt-priority 20`", ">= 250 Hz",
+                     "not measured: SCHED_FIFO needs root or CAP_SYS_NICE", "-", "-", "-"))
 
     d = f"duration={a.lockstep_duration:g}"
     held = f"hold_until={min(4.0, a.lockstep_duration / 2):g}"

@@ -49,10 +49,10 @@ void reset_to_normal_scheduling() {
   (void)sched_setscheduler(0, SCHED_OTHER, &sp);
 }
 
-std::string scheduling_policy() {
-  const int policy = sched_getscheduler(0);
+std::string scheduling_policy(pid_t pid) {
+  const int policy = sched_getscheduler(pid);
   sched_param sp{};
-  (void)sched_getparam(0, &sp);
+  if (policy < 0 || sched_getparam(pid, &sp) != 0) return "unknown";
   switch (policy) {
     case SCHED_FIFO: return "SCHED_FIFO " + std::to_string(sp.sched_priority);
     case SCHED_RR: return "SCHED_RR " + std::to_string(sp.sched_priority);

@@ -1,6 +1,8 @@
 #include "orchestrator/children.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <sched.h>
 #include <csignal>
 #include <cstring>
 #include <fcntl.h>
@@ -15,7 +17,7 @@
 namespace neuroloco {
 
 Child spawn(const std::string& name, const std::vector<std::string>& argv, const std::string& log,
-            const std::vector<std::string>& env) {
+            const std::vector<std::string>& env, int fifo_raise) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -33,6 +35,10 @@ Child spawn(const std::string& name, const std::vector<std::string>& argv, const
   envp.push_back(nullptr);
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot write " + log + ": " + std::strerror(errno));
+  // The child's real-time priority, chosen before the fork.
+  sched_param fifo{};
+  const bool raise = fifo_raise != 0 && ::sched_getscheduler(0) == SCHED_FIFO && ::sched_getparam(0, &fifo) == 0;
+  if (raise) fifo.sched_priority = std::clamp(fifo.sched_priority + fifo_raise, 1, ::sched_get_priority_max(SCHED_FIFO));
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
@@ -49,6 +55,7 @@ Child spawn(const std::string& name, const std::vector<std::string>& argv, const
     // Background jobs of non-interactive shells start with SIGINT ignored; children must see it.
     ::signal(SIGINT, SIG_DFL);
     ::signal(SIGTERM, SIG_DFL);
+    if (raise) (void)::sched_setscheduler(0, SCHED_FIFO, &fifo);  // lowering or raising within the parent's limit
     ::execve(args[0], args.data(), envp.data());
     static const char msg[] = "cannot execute the process\n";
     (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);

@@ -1,6 +1,7 @@
 #include "orchestrator/dds_run.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -37,6 +38,25 @@ const std::vector<std::string>& process_names() {
   }();
   return names;
 }
+
+namespace {
+// Under --rt-priority, each process's real-time priority above the orchestrator's (the recorder's): by default
+// none, one flat priority for all, which measured best (docs/performance.md, "Real-time priority"); for such
+// measurements NEUROLOCO_FIFO_RAISE="SIMULATOR,BODY_REFLEX,LEGS" raises them, e.g. "2,1,1".
+int fifo_raise_of(const std::string& name) {
+  static const std::array<int, 3> raise = [] {
+    std::array<int, 3> r{0, 0, 0};
+    const char* v = std::getenv("NEUROLOCO_FIFO_RAISE");
+    if (v && std::sscanf(v, "%d,%d,%d", &r[0], &r[1], &r[2]) != 3) {
+      std::fprintf(stderr, "orchestrator: NEUROLOCO_FIFO_RAISE='%s' is not three integers (simulator,body_reflex,legs): "
+                           "ignored\n", v);
+      r = {0, 0, 0};
+    }
+    return r;
+  }();
+  return name == "simulator" ? raise[0] : name == "body_reflex" ? raise[1] : raise[2];
+}
+}  // namespace
 
 namespace {
 
@@ -196,7 +216,8 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
     const int k = ++starts[name];
     const std::string log = name + (k == 1 ? "" : "." + std::to_string(k)) + ".log";
     const bool impaired = name != "body_reflex";
-    children.push_back(spawn(name, argv_of.at(name), (logs / log).string(), impaired ? impaired_env : env));
+    children.push_back(
+        spawn(name, argv_of.at(name), (logs / log).string(), impaired ? impaired_env : env, fifo_raise_of(name)));
   };
   auto fail = [&](const std::string& why) {  // the guard stops the children on the way out
     out.failure = why;
@@ -398,6 +419,8 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   }
   out.timing.ticks = rd.rows();
   if (out.timing.wall_s <= 0) out.timing.wall_s = seconds_since(t_run);
+  for (const auto& c : children)
+    if (!c.exited) out.process_scheduling.emplace_back(c.name, scheduling_policy(c.pid));
 
   // The end: every process leaves on STOP (any child that does not is terminated). Once they have said STOPPED
   // the recorder's participant goes first, and they leave after it (dds::linger_until_unmatched).

@@ -124,7 +124,12 @@ void RunDirectory::finish(const RunOutcome& o) {
   Json timing = Json::object();
   timing.set("mode", mode_);
   timing.set("timing", scenario_.run.timing);
-  timing.set("scheduling", scheduling_policy());  // the orchestrator's, which the processes it started inherited
+  timing.set("scheduling", scheduling_policy());  // the orchestrator's (the recorder's)
+  if (!o.process_scheduling.empty()) {  // the processes it started, read at the run's end
+    Json each = Json::object();
+    for (const auto& [name, policy] : o.process_scheduling) each.set(name, policy);
+    timing.set("process_scheduling", each);
+  }
   timing.set("completed", o.completed);
   if (!o.completed) timing.set("failure", o.failure);
   timing.set("ticks", rows_);

@@ -29,4 +29,4 @@ neuroloco_test(test_scenario SOURCES test_scenario_faults.cpp test_scenario_inpu
 target_compile_definitions(test_scenario PRIVATE NEUROLOCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The orchestrator's run directory, written from a short in-process run.
-neuroloco_test(test_orchestrator SOURCES test_run_dir.cpp LIBS neuroloco_orchestrator)
+neuroloco_test(test_orchestrator SOURCES test_run_dir.cpp test_children.cpp LIBS neuroloco_orchestrator)

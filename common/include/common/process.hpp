@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <sys/types.h>
 
 namespace neuroloco {
 
@@ -33,8 +34,8 @@ void set_fifo_priority(int priority);
 // Back to the normal time-sharing policy (for a child that must not inherit real-time priority, such as a load
 // generator). Only a system call: safe between fork and exec.
 void reset_to_normal_scheduling();
-// This process's policy, e.g. "SCHED_FIFO 20" or "SCHED_OTHER".
-std::string scheduling_policy();
+// A process's policy (this one's by default), e.g. "SCHED_FIFO 20" or "SCHED_OTHER"; "unknown" if it cannot be read.
+std::string scheduling_policy(pid_t pid = 0);
 
 // The host's CPU time since boot, all cores, in clock ticks (/proc/stat's first line). Steal is time a virtual
 // CPU wanted to run while the hypervisor ran something else: on a shared virtual machine it delays wake-ups, and
