@@ -55,6 +55,13 @@ class ReflexProcess {
       take_control();
     }
     on_body_.close();  // the reader's thread touches nothing more
+    if (run_ == 0) {  // stopped before a run: what it had matched, for the run's log
+      std::cerr << "body_reflex: stopped before a run: its liveliness writer matched " << dds::matched_readers(alive_)
+                << " reader(s), its reflex writers";
+      for (std::size_t l = 0; l < reflex_.size(); ++l)
+        std::cerr << " " << kLegNames[l] << " " << dds::matched_readers(reflex_[l]);
+      std::cerr << "\n";
+    }
     if (!failed_) status_.publish(msg::STATUS_STOPPED, run_);  // a FAILED status stays the last word
     if (!failed_) dds::linger_until_unmatched(control_, dds::kLingerAfterStop);  // the orchestrator leaves first
     return failed_ ? 1 : 0;

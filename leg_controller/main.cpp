@@ -80,6 +80,12 @@ class LegProcess {
     }
     on_sensor_.close();  // the readers' threads touch nothing more
     on_reflex_.close();
+    if (!ready_)  // stopped before it was ready: what it was waiting for, for the run's log
+      std::cerr << name_ << ": stopped before it was ready: its sensor reader matched " << dds::matched_writers(sensor_)
+                << " writer(s), its command writer " << dds::matched_readers(command_)
+                << " reader(s), its reflex reader " << dds::matched_writers(reflex_)
+                << " writer(s), the body reflex's liveliness writer matched " << dds::matched_writers(reflex_alive_) << " ("
+                << dds::liveliness_detail(reflex_alive_) << ")\n";
     if (!failed_) publish_status(msg::STATUS_STOPPED, "");  // a FAILED status stays the last word
     // The orchestrator leaves first (common/dds.hpp).
     if (finished_ && !failed_) dds::linger_until_unmatched(control_, dds::kLingerAfterStop);

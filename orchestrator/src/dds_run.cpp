@@ -62,9 +62,11 @@ namespace {
 
 // Wall time without a telemetry row after which a running run counts as stalled.
 constexpr double kStallTimeout_s = 30.0;
-// Secured start-ups (see the discovery loop of run_dds): attempts in all, and the wait of each but the last.
+// Start-ups (see the discovery loop of run_dds): attempts in all, secured and not, and the wait of each but the
+// last.
 constexpr int kSecuredStartAttempts = 5;
-constexpr double kSecuredAttempt_s = 10.0;
+constexpr int kStartAttempts = 3;
+constexpr double kStartAttempt_s = 10.0;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -274,13 +276,17 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   };
 
   // Discovery: every process reports READY once it has matched the peers it talks to.
-  // Secured, a start-up that has not come together within kSecuredAttempt_s (or whose child died before the run)
-  // is started again, every process and the recorder afresh, up to kSecuredStartAttempts times in all: with DDS
-  // Security, Fast DDS 2.9.1 left 1 start-up in 6 of this system incomplete on a quiet machine, and up to 1 in 3
-  // on a loaded one (a pair of participants never matched, however long we waited; or an assertion in
-  // StatelessWriter::matched_reader_add aborted a process; docs/security.md). Nothing
-  // has run yet, so a fresh start changes nothing of the run. Attached, the processes are not ours to restart.
-  const int attempts = !o.attach && !o.security_dir.empty() ? kSecuredStartAttempts : 1;
+  // A start-up that has not come together within kStartAttempt_s (or whose child died before the run) is started
+  // again, every process and the recorder afresh, up to kSecuredStartAttempts times in all when secured and
+  // kStartAttempts otherwise. With DDS Security, Fast DDS 2.9.1 left 1 start-up in 6 of this system incomplete on
+  // a quiet machine, and up to 1 in 3 on a loaded one (a pair of participants never matched, however long we
+  // waited; or an assertion in StatelessWriter::matched_reader_add aborted a process; docs/security.md). Without
+  // it, 4 of 160 start-ups with every process on one core (`taskset -c 0`; all 4 in the first 60) left one leg
+  // never ready for 20 s: its reader of the body reflex's liveliness never matched the writer or never saw it
+  // alive, and in the 2 runs where the leg made that reader again 3 times the new readers fared no better
+  // (docs/distributed.md, "Before tick 0"). Nothing has run yet, so a fresh start changes
+  // nothing of the run. Attached, the processes are not ours to restart.
+  const int attempts = o.attach ? 1 : !o.security_dir.empty() ? kSecuredStartAttempts : kStartAttempts;
   int attempt = 1;
   auto t_attempt = Clock::now();
   std::map<std::string, bool> ready;
@@ -304,7 +310,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
     const int control_readers = dds::matched_readers(rec.control);
     if (missing.empty() && dds::matched_writers(rec.telemetry) > 0 && control_readers >= processes) break;
     if (stop_requested()) return fail("interrupted while waiting for the processes");
-    const double window = attempt < attempts ? std::min(o.discovery_timeout_s, kSecuredAttempt_s) : o.discovery_timeout_s;
+    const double window = attempt < attempts ? std::min(o.discovery_timeout_s, kStartAttempt_s) : o.discovery_timeout_s;
     std::string why;
     if (Child* c = reap(children))
       why = failed_child(*c);
@@ -319,7 +325,7 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
       if (attempt >= attempts) return fail(attempts > 1 ? "start-up attempt " + std::to_string(attempt) + " of " +
                                                               std::to_string(attempts) + ": " + why
                                                         : why);
-      std::fprintf(stderr, "orchestrator: secured start-up attempt %d of %d failed (%s); starting every process again\n",
+      std::fprintf(stderr, "orchestrator: start-up attempt %d of %d failed (%s); starting every process again\n",
                    attempt, attempts, why.substr(0, why.find('\n')).c_str());
       recorder.reset();  // first, as at the end of a run
       stop_all(children, 2.0);

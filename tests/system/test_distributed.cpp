@@ -246,6 +246,34 @@ TEST(Distributed, RefusesABadScenarioBeforeStartingAnyProcess) {
   }
 }
 
+// A start-up that does not come together is made again, unsecured as secured: here a leg's program exits before
+// its first start-up is ready (a wrapper in a copy of the bin folder, which runs the real leg controller from the
+// second start on), and the run completes from the second attempt, equal in length to any other.
+TEST(Distributed, AStartUpWithAProcessDeadBeforeTheRunIsMadeAgain) {
+  const fs::path bin = fs::path(fresh_dir("startup_bin"));
+  fs::create_directories(bin);
+  fs::copy_file(kBin + "/orchestrator", bin / "orchestrator");  // its own folder is where it finds the others
+  for (const char* exe : {"simulator", "body_reflex"}) fs::create_symlink(kBin + "/" + exe, bin / exe);
+  {
+    std::ofstream w(bin / "leg_controller");
+    w << "#!/bin/sh\n"
+      << "# the first leg started exits at once; every later start runs the leg controller\n"
+      << "if mkdir '" << (bin / "first_start").string() << "' 2>/dev/null; then exit 3; fi\n"
+      << "exec '" << kBin << "/leg_controller' \"$@\"\n";
+  }
+  fs::permissions(bin / "leg_controller", fs::perms::owner_all);
+  const std::string dir = fresh_dir("startup_again");
+  std::vector<std::string> argv = orchestrator_run("dds", dir, test_domain(), {"duration=1", "hold_until=0.5",
+                                                                                 "security.enabled=false"});
+  argv[0] = (bin / "orchestrator").string();
+  std::string log;
+  ASSERT_EQ(run(argv, &log), 0) << log;
+  EXPECT_NE(log.find("start-up attempt 1 of 3 failed"), std::string::npos) << log;
+  EXPECT_NE(log.find("exited with status 3"), std::string::npos) << log;
+  EXPECT_EQ(rows_without_loop_us(dir + "/telemetry.csv").size(), 61u);  // the header and 1 s at 60 Hz
+  fs::remove_all(bin);
+}
+
 namespace {
 
 // Collects, through DDS discovery, every remote participant's name and the topics of its readers and writers.
