@@ -56,7 +56,7 @@ class ReflexProcess {
     }
     on_body_.close();  // the reader's thread touches nothing more
     if (run_ == 0) {  // stopped before a run: what it had matched, for the run's log
-      std::cerr << "body_reflex: stopped before a run: its liveliness writer matched " << dds::matched_readers(alive_)
+      std::cerr << "body_reflex: stopped before a run: at its end its liveliness writer matched " << dds::matched_readers(alive_)
                 << " reader(s), its reflex writers";
       for (std::size_t l = 0; l < reflex_.size(); ++l)
         std::cerr << " " << kLegNames[l] << " " << dds::matched_readers(reflex_[l]);

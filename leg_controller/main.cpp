@@ -81,7 +81,7 @@ class LegProcess {
     on_sensor_.close();  // the readers' threads touch nothing more
     on_reflex_.close();
     if (!ready_)  // stopped before it was ready: what it was waiting for, for the run's log
-      std::cerr << name_ << ": stopped before it was ready: its sensor reader matched " << dds::matched_writers(sensor_)
+      std::cerr << name_ << ": stopped before it was ready: at its end its sensor reader matched " << dds::matched_writers(sensor_)
                 << " writer(s), its command writer " << dds::matched_readers(command_)
                 << " reader(s), its reflex reader " << dds::matched_writers(reflex_)
                 << " writer(s), the body reflex's liveliness writer matched " << dds::matched_writers(reflex_alive_) << " ("

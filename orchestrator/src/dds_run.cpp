@@ -296,37 +296,60 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
   // existed, and one could see its status writer well before its run control reader matched the START's writer:
   // a run once stalled before tick 0 with the simulator and two legs never having started it (the other three
   // had). So the START waits for every process's reader to be matched as well.
+  // The start-up ends with tick 0's telemetry row: once every process is READY the START is sent, and the
+  // simulator then waits (up to 10 s) for every process to be RUNNING and alive at its readers before tick 0. A
+  // start-up whose simulator fails there (a process RUNNING but never alive at the simulator's reader, even made
+  // again: seen once in a suite run, unsecured) is made again too, since nothing has run yet.
   const int processes = static_cast<int>(process_names().size());
+  std::uint64_t run = 0;  // of the START sent in this attempt, 0 before
+  auto t_start = Clock::now();
   while (true) {
+    std::string why;
     msg::ProcessStatus st;
     while (dds::take_one(rec.status, st))
       if (ours(st)) {
         if (st.state() >= msg::STATUS_READY) ready[st.name()] = true;
         last_status[st.name()] = state_name(st.state());
+        if (run != 0 && st.run() == run && st.state() == msg::STATUS_FAILED && why.empty())
+          why = st.name() + " failed: " + st.detail();
       }
+    if (run != 0 && why.empty()) {
+      if (rec.telemetry->get_unread_count() > 0) break;  // tick 0's row (taken by the loop below)
+      if (seconds_since(t_start) > kStallTimeout_s)
+        why = "no telemetry for " + std::to_string(static_cast<int>(kStallTimeout_s)) + " s after the START";
+    }
     std::string missing;
     for (const auto& [name, ok] : ready)
       if (!ok) missing += (missing.empty() ? "" : ", ") + name;
     const int control_readers = dds::matched_readers(rec.control);
-    if (missing.empty() && dds::matched_writers(rec.telemetry) > 0 && control_readers >= processes) break;
+    if (run == 0 && missing.empty() && dds::matched_writers(rec.telemetry) > 0 && control_readers >= processes) {
+      run = fresh_run_id();
+      rec.send(run, msg::CONTROL_START, s.to_yaml());
+      t_start = Clock::now();
+      continue;
+    }
     if (stop_requested()) return fail("interrupted while waiting for the processes");
     const double window = attempt < attempts ? std::min(o.discovery_timeout_s, kStartAttempt_s) : o.discovery_timeout_s;
-    std::string why;
-    if (Child* c = reap(children))
+    if (!why.empty()) {
+      // the simulator's failure before tick 0, or no tick 0 at all
+    } else if (Child* c = reap(children)) {
       why = failed_child(*c);
-    else if (seconds_since(t_attempt) > window)
+    } else if (run == 0 && seconds_since(t_attempt) > window) {
       why = "these processes were not discovered and ready within " + std::to_string(window) + " s: " +
             (!missing.empty()                              ? missing
              : dds::matched_writers(rec.telemetry) == 0 ? std::string("the simulator's telemetry writer")
                                                           : "the run control's readers (" + std::to_string(control_readers) +
                                                                 " of " + std::to_string(processes) + " matched)") +
             " (logs in " + logs.string() + ")";
+    }
     if (!why.empty()) {
       if (attempt >= attempts) return fail(attempts > 1 ? "start-up attempt " + std::to_string(attempt) + " of " +
                                                               std::to_string(attempts) + ": " + why
                                                         : why);
       std::fprintf(stderr, "orchestrator: start-up attempt %d of %d failed (%s); starting every process again\n",
                    attempt, attempts, why.substr(0, why.find('\n')).c_str());
+      if (run != 0) rec.send(run, msg::CONTROL_STOP, "");
+      run = 0;
       recorder.reset();  // first, as at the end of a run
       stop_all(children, 2.0);
       children.clear();
@@ -346,8 +369,6 @@ RunOutcome run_dds(const Scenario& s, const DdsRunOptions& o, RunDirectory& rd, 
     dds::wait_for_data(rec.ws, 20ms);
   }
 
-  const std::uint64_t run = fresh_run_id();
-  rec.send(run, msg::CONTROL_START, s.to_yaml());
   // However the run ends, its processes are told (attached, nobody else would stop them).
   struct StopOnExit {
     std::optional<Recorder>& rec;
