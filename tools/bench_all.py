@@ -186,7 +186,12 @@ def measure(b):
     clean = b.rate()
     row("highest realtime rate without a late command", ">= 250 Hz", None if clean is None else f"{clean:.0f} Hz",
         None if clean is None else clean >= 250, "-", f"`orchestrator bench rate --duration {a.rate_duration:.0f}`")
-    if b.can_use_rt_priority():
+    if a.smoke:
+        # Not in the smoke run: under SCHED_FIFO the search's fastest runs (480-960 Hz, 41 s in all) keep both
+        # cores busy, and in two suite runs (-j2) with it a test running beside it had a process's liveliness
+        # lapse (a leg lost for a tick; a leg never alive at the simulator before tick 0).
+        rows.append(("the same with `--rt-priority 20`", ">= 250 Hz", "not measured in --smoke", "-", "-", "-"))
+    elif b.can_use_rt_priority():
         clean = b.rate(rt_priority=20)
         row("the same with `--rt-priority 20`", ">= 250 Hz", None if clean is None else f"{clean:.0f} Hz",
             None if clean is None else clean >= 250, "-",
