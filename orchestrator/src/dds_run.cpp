@@ -40,6 +40,7 @@ const std::vector<std::string>& process_names() {
 }
 
 namespace {
+
 // Under --rt-priority, each process's real-time priority above the orchestrator's (the recorder's): by default
 // none, one flat priority for all, which measured best (docs/performance.md, "Real-time priority"); for such
 // measurements NEUROLOCO_FIFO_RAISE="SIMULATOR,BODY_REFLEX,LEGS" raises them, e.g. "2,1,1".
@@ -56,9 +57,6 @@ int fifo_raise_of(const std::string& name) {
   }();
   return name == "simulator" ? raise[0] : name == "body_reflex" ? raise[1] : raise[2];
 }
-}  // namespace
-
-namespace {
 
 // Wall time without a telemetry row after which a running run counts as stalled.
 constexpr double kStallTimeout_s = 30.0;
