@@ -194,6 +194,16 @@ inline bool liveliness_lapsed(const std::string& dir) {
   return at != std::string::npos && std::stol(summary.substr(at + 17)) > 0;
 }
 
+// The run never reached tick 0: no telemetry row. On a loaded machine Fast DDS 2.9.1 sometimes leaves a process
+// matched but never alive at the simulator's reader, even made again, and the simulator then ends the run before
+// tick 0 (docs/distributed.md, "Before READY"); the orchestrator starts such a start-up again, but not the
+// processes of an attached run, which a test started itself.
+inline bool never_ticked(const std::string& dir) {
+  std::ifstream f(dir + "/telemetry.csv");
+  std::string line;
+  return !std::getline(f, line) || !std::getline(f, line);
+}
+
 // The run's telemetry equals the in-process reference, unless a liveliness lapse or a leg without the reflex made
 // the run another one (said, not compared).
 inline void expect_reference_unless_lapsed(const std::string& dir, const std::vector<std::string>& reference) {

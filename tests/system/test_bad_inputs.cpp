@@ -285,10 +285,19 @@ long expect_run_unaffected(const std::string& name, int domain,
     }
     if (st == -1) kill_group(orch);
     std::cout << name << ": crafted samples at " << crafted << " ticks, the last at tick " << last << "\n";
+    // A start-up that never reached tick 0 (the simulator ended it: a process never alive at its reader) is made
+    // again like a lapse, since nothing ran; the third one counts as a failure.
+    const bool failed_start = st != -1 && WIFEXITED(st) && WEXITSTATUS(st) != 0 && never_ticked(dds) && attempt < 3;
     for (const auto& p : procs) {  // they leave on the run's STOP
       const int pst = wait_exit(p, std::chrono::seconds(10));
       if (pst == -1) kill_group(p);
-      EXPECT_TRUE(pst != -1 && WIFEXITED(pst) && WEXITSTATUS(pst) == 0) << p.out << ": " << slurp(p.out);
+      if (!failed_start) {
+        EXPECT_TRUE(pst != -1 && WIFEXITED(pst) && WEXITSTATUS(pst) == 0) << p.out << ": " << slurp(p.out);
+      }
+    }
+    if (failed_start) {
+      std::cout << name << ": run " << attempt << " never reached tick 0 (" << slurp(orch.out) << "): made again\n";
+      continue;
     }
     EXPECT_TRUE(st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0) << slurp(orch.out);
     if (!liveliness_lapsed(dds)) break;
