@@ -378,13 +378,19 @@ TEST(Security, ParticipantWithoutCertificateSeesNoEndpointAndInjectsNothing) {
     } else {
       // Open, the probe's run/control samples reach every process: they displace the START in the readers'
       // history of one (an unkeyed topic kept to its last sample), or the orchestrator's STOP at the end so that
-      // some process never leaves, or, once it knows the run's id, stop the run: in every case it does not
-      // complete (how far it got depends on when the probe's samples land).
+      // some process never leaves, or, once it knows the run's id, stop the run. A displaced START leaves the run
+      // before tick 0, and the orchestrator then makes the start-up again (up to 3 times): in every case the run
+      // either does not complete or had its start-up made again (how far it got depends on when the probe's
+      // samples land).
       EXPECT_GT(matched, 0);
       EXPECT_TRUE(probe.watcher.endpoints().count("writer run/control")) << "no endpoint discovered without security";
-      EXPECT_NE(rc, 0) << "the intruder's run control did not disturb the run without security";
+      const std::string out = slurp(orch.out);
+      EXPECT_TRUE(rc != 0 || out.find("start-up attempt 1 of 3 failed") != std::string::npos)
+          << "the intruder's run control did not disturb the run without security: " << out;
       const std::string summary = slurp(dir + "/summary.json");
-      EXPECT_NE(summary.find("\"completed\": false"), std::string::npos) << summary;
+      if (rc != 0) {
+        EXPECT_NE(summary.find("\"completed\": false"), std::string::npos) << summary;
+      }
     }
   }
 }
