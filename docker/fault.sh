@@ -50,7 +50,8 @@ started_at=$(date +%s)
 
 # Whether the orchestrator is still running; it waits (up to 5 min) for its container, or task, to be created.
 # Under Swarm the answer is the orchestrator's task state, as the manager keeps it (the state swarm_run.sh waits
-# on): a container's state, read while Swarm is still creating it, once ended the watch before the run began.
+# on). Reading the container's state instead once ended the watch before the run began (which state it read is
+# not known).
 orchestrator_id=""
 not_created_yet() {
   [ $(($(date +%s) - started_at)) -lt 300 ] && return 0

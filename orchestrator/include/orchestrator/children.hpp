@@ -17,8 +17,8 @@ struct Child {
 
 // Starts `argv` with stdout and stderr to `log`, in this process's environment plus `env` ("KEY=VALUE", which
 // replace variables of the same name); throws std::runtime_error. When this process runs SCHED_FIFO (the
-// orchestrator's --rt-priority), the child runs `fifo_raise` real-time priorities above it (at most 99), so
-// that the processes a tick waits on most preempt the ones it waits on least.
+// orchestrator's --rt-priority), the child runs `fifo_raise` real-time priorities above it (at most 99; what
+// per-process priorities did is in docs/performance.md, "Priorities per process").
 Child spawn(const std::string& name, const std::vector<std::string>& argv, const std::string& log,
             const std::vector<std::string>& env = {}, int fifo_raise = 0);
 // Reaps children that have exited; returns the first one that exited since the last call, or nullptr.

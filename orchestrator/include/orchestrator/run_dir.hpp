@@ -29,8 +29,8 @@ struct RunOutcome {
   long overruns = 0;         // realtime: ticks that ran into the next one's period
   long resends = 0;          // lockstep: sensor samples sent again to a leg that had not answered
   long reflex_missed = 0;    // leg commands computed without the previous tick's reflex
-  long readers_renewed = 0;
-  std::vector<std::pair<std::string, std::string>> process_scheduling;  // DDS: each started process's policy  // DDS: liveliness readers the simulator made again before tick 0 (a writer kept not alive)
+  long readers_renewed = 0;  // DDS: liveliness readers the simulator made again before tick 0 (a writer kept not alive)
+  std::vector<std::pair<std::string, std::string>> process_scheduling;  // DDS: each started process's policy
   // realtime: how late each tick started after its due time (us): median, 99th percentile, max (NaN: lockstep)
   double jitter_p50_us = std::nan(""), jitter_p99_us = std::nan(""), jitter_max_us = std::nan("");
 };
