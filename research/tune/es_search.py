@@ -16,7 +16,10 @@ G's - 0.08).
 With --objective box the scenario has a box (terrain.obstacle) and a seed scores 0 if the trunk crossed it
 without a fall, else 1 plus the share of the way to the crossing target not covered (the obstacle section of
 summary.json). With --objective both, each seed's score is the gait's on --scenario plus the box's on
---box-scenario, the same settings in both (a gait that walks the flat and climbs). Writes OUT_DIR/log.jsonl (one
+--box-scenario, the same settings in both (a gait that walks the flat and climbs). With --objective selforg the
+scenario runs the paper's mode (or a feedback variant) and a seed is scored against the paper's Experiment 1
+(selforg_shortfall: the relative phases' distance to the paper's band, the phase std, the convergence time, the
+speed, duty and clearance; 12 for a fall). Writes OUT_DIR/log.jsonl (one
 line per candidate: score, settings, per-seed figures) and prints the best candidate each generation. The margins
 inside the targets keep the search off their edges.
 """
@@ -53,6 +56,51 @@ def gait_distance(f, gait):
     """The largest circular distance of the run's mean relative phases to the named gait's (1 if it has none)."""
     d = f["gait_distance"].get(gait)
     return 1.0 if d is None else d
+
+
+def selforg_figures(summary):
+    """The per-seed figures of a self-organisation run (the paper's Experiment 1, gait.checks in summary.json), or
+    None for a failed run. A run that fell keeps only that it fell."""
+    if summary is None or "gait" not in summary:
+        return None
+    if summary.get("stability", {}).get("fell"):
+        return dict(fell=True)
+    g = summary["gait"]
+    stds = [g["relative_phase"][leg]["std"] for leg in ("RH", "LF", "LH")]
+    duty = [x if x is not None else 1.0 for x in g["duty_factor"].values()]
+    clear = [x if x is not None else 0.0 for x in g["swing_clearance_m"].values()]
+    return dict(fell=False, converged=bool(g["converged"]), t_conv=g["convergence_time_s"],
+                phases=g["phase_differences"], std=None if None in stds else max(stds),
+                v=summary["motion"]["speed_last5_mps"] or 0.0, dmax=max(duty), cl=min(clear), name=g["name"])
+
+
+def circ(d):
+    """Circular distance of d (cycles) to 0."""
+    d = d % 1.0
+    return min(d, 1.0 - d)
+
+
+def selforg_shortfall(f, speed):
+    """How far a seed is from the paper's Experiment 1: 12 for a fall or a failed run (above any run that stands);
+    otherwise the relative
+    phases' distance to the paper's band (LF-RF and LH-RH within 0.15 of 0.5, each hind leg 0.15-0.5 cycle after its
+    fore leg), the final window's largest phase std beyond 0.05, the convergence time beyond 10 s after the drop
+    (1 if not converged), the speed short of --speed, duty above 0.85 and clearance under 30 mm."""
+    if f is None or f["fell"]:
+        return 12.0
+    p = f["phases"]
+    band = 0.0
+    if None in p.values():
+        band = 2.0
+    else:
+        band += max(0.0, circ(p["LF_RF"] - 0.5) - 0.15) + max(0.0, circ(p["LH_RH"] - 0.5) - 0.15)
+        for k in ("RH_after_RF", "LH_after_LF"):
+            lag = p[k] % 1.0
+            band += 0.0 if 0.15 <= lag <= 0.5 else min(circ(lag - 0.15), circ(lag - 0.5))
+    stable = 3.0 if f["std"] is None else min(3.0, max(0.0, f["std"] - 0.05) / 0.05)
+    late = 1.0 if not f["converged"] else max(0.0, f["t_conv"] - 10.0) / 10.0
+    return (4 * band + stable + late + 2 * max(0.0, speed - max(0.0, f["v"])) / speed + 5 * max(0.0, f["dmax"] - 0.85)
+            + max(0.0, 0.03 - f["cl"]) / 0.03)
 
 
 def box_figures(summary):
@@ -119,19 +167,26 @@ class Search:
         elif "bad scenario" in p.stderr:
             sys.exit(p.stderr.strip())
         shutil.rmtree(d, ignore_errors=True)
-        return box_figures(summary) if kind == "box" else figures(summary)
+        if kind == "box":
+            return box_figures(summary)
+        return selforg_figures(summary) if kind == "selforg" else figures(summary)
+
+    def shortfall(self, kind, f):
+        if kind == "box":
+            return box_shortfall(f)
+        if kind == "selforg":
+            return selforg_shortfall(f, self.a.speed)
+        return shortfall(f, self.a.speed, self.a.pieces_weight, self.a.gait)
 
     def score(self, x, pool):
         self.count += 1
         sets = self.settings(x)
-        kinds = {"gait": ["gait"], "box": ["box"], "both": ["gait", "box"]}[self.a.objective]
+        kinds = {"gait": ["gait"], "box": ["box"], "both": ["gait", "box"], "selforg": ["selforg"]}[self.a.objective]
         jobs = [(sets, s, os.path.join(self.a.out, "runs", f"{self.count}-{k}-{s}"), k)
                 for k in kinds for s in self.seeds]
         results = list(pool.map(self.run, jobs))
         per_seed = [dict(zip(kinds, results[i::len(self.seeds)])) for i in range(len(self.seeds))]
-        total = float(np.mean([sum(box_shortfall(f[k]) if k == "box"
-                                   else shortfall(f[k], self.a.speed, self.a.pieces_weight, self.a.gait) for k in kinds)
-                               for f in per_seed]))
+        total = float(np.mean([sum(self.shortfall(k, f[k]) for k in kinds) for f in per_seed]))
         if len(kinds) == 1:
             per_seed = [f[kinds[0]] for f in per_seed]
         with open(os.path.join(self.a.out, "log.jsonl"), "a") as f:
@@ -143,9 +198,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("out")
     ap.add_argument("--scenario", required=True)
-    ap.add_argument("--objective", choices=["gait", "box", "both"], default="gait",
+    ap.add_argument("--objective", choices=["gait", "box", "both", "selforg"], default="gait",
                     help="gait: the locomotion targets; box: crossing the scenario's box without a fall; both: "
-                         "the gait's targets on --scenario and the crossing of --box-scenario")
+                         "the gait's targets on --scenario and the crossing of --box-scenario; selforg: the paper's "
+                         "Experiment 1 (a run of the paper's mode or a feedback variant)")
     ap.add_argument("--box-scenario", help="the box scenario of --objective both")
     ap.add_argument("--speed", type=float, default=0.25, help="the speed target of --objective gait, m/s")
     ap.add_argument("--pieces-weight", type=float, default=1.0,
