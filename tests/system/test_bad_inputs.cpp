@@ -383,6 +383,15 @@ class PlayedLeg {
 
   long nonfinite = 0, beyond = 0, stale = 0;  // of each kind, sent
 
+  // Forgets the run (and what it sent in it), for a run made again: READY again, then the next START.
+  void restart() {
+    ready_ = false;
+    run_ = 0;
+    answered_ = -1;
+    started_ = {};
+    nonfinite = beyond = stale = 0;
+  }
+
   // One pass: follows run/control, asserts liveliness, and answers the sensors that have come.
   void poll() {
     const auto now = std::chrono::steady_clock::now();
@@ -453,34 +462,45 @@ class PlayedLeg {
 
 // Runs a 3 s lockstep scenario over DDS on test_domain() into `dir`, with leg RF played by `leg` and the other
 // processes started here, attached; true if the orchestrator ended the run well (else its output and the
-// simulator's log are added to the failure).
+// simulator's log are added to the failure). A start-up that never reached tick 0 (the simulator ended it: a
+// process never alive at its reader, never_ticked) is made again with fresh processes, up to three runs in all, as
+// the orchestrator does for the processes it starts itself.
 ::testing::AssertionResult run_with_played_leg(PlayedLeg& leg, const std::string& name, const std::string& dir) {
   const int domain = test_domain();
   const std::string d = std::to_string(domain);
-  std::vector<Proc> procs;
-  procs.push_back(start({kBin + "/simulator", "--domain", d}, ::testing::TempDir() + "/" + name + "_sim.txt"));
-  procs.push_back(start({kBin + "/body_reflex", "--domain", d}, ::testing::TempDir() + "/" + name + "_br.txt"));
-  for (const char* L : {"RH", "LF", "LH"})
-    procs.push_back(start({kBin + "/leg_controller", "--leg", L, "--domain", d},
-                          ::testing::TempDir() + "/" + name + "_" + L + ".txt"));
-  auto argv = orchestrator_run("dds", dir, domain, {"duration=3", "hold_until=1"});
-  argv.push_back("--attach");
-  const Proc orch = start(argv, ::testing::TempDir() + "/" + name + "_orch.txt");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);  // a hang only
-  int st = -1;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (waitpid(orch.pid, &st, WNOHANG) == orch.pid) break;
-    st = -1;
-    leg.poll();
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  std::string failure;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    fs::remove_all(dir);
+    leg.restart();
+    std::vector<Proc> procs;
+    procs.push_back(start({kBin + "/simulator", "--domain", d}, ::testing::TempDir() + "/" + name + "_sim.txt"));
+    procs.push_back(start({kBin + "/body_reflex", "--domain", d}, ::testing::TempDir() + "/" + name + "_br.txt"));
+    for (const char* L : {"RH", "LF", "LH"})
+      procs.push_back(start({kBin + "/leg_controller", "--leg", L, "--domain", d},
+                            ::testing::TempDir() + "/" + name + "_" + L + ".txt"));
+    auto argv = orchestrator_run("dds", dir, domain, {"duration=3", "hold_until=1"});
+    argv.push_back("--attach");
+    const Proc orch = start(argv, ::testing::TempDir() + "/" + name + "_orch.txt");
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);  // a hang only
+    int st = -1;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (waitpid(orch.pid, &st, WNOHANG) == orch.pid) break;
+      st = -1;
+      leg.poll();
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    if (st == -1) kill_group(orch);
+    for (const auto& p : procs) {  // they leave on the run's STOP
+      const int pst = wait_exit(p, std::chrono::seconds(10));
+      if (pst == -1) kill_group(p);
+    }
+    if (st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0) return ::testing::AssertionSuccess();
+    failure = slurp(orch.out) + "\nsimulator:\n" + slurp(procs[0].out);
+    if (st == -1 || !never_ticked(dir)) break;
+    std::cout << name << ": run " << attempt << " never reached tick 0 (" << slurp(orch.out) << ")"
+              << (attempt < 3 ? ": made again\n" : "\n");
   }
-  if (st == -1) kill_group(orch);
-  for (const auto& p : procs) {  // they leave on the run's STOP
-    const int pst = wait_exit(p, std::chrono::seconds(10));
-    if (pst == -1) kill_group(p);
-  }
-  if (st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << slurp(orch.out) << "\nsimulator:\n" << slurp(procs[0].out);
+  return ::testing::AssertionFailure() << failure;
 }
 
 }  // namespace
