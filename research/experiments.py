@@ -3,7 +3,7 @@
 
 Usage (Debian's /usr/bin/python3; the build's orchestrator, analyze_run and tools/report.py):
   research/experiments.py OUT_DIR [--seeds 1-10] [--orchestrator build/bin/orchestrator] [--workers N]
-                       [--only flat,attractor,obstacle]
+                       [--only flat,attractor,obstacle,variants,tegotae]
 
 Each part is a sweep file of sweeps/ run by `orchestrator sweep` (docs/sweeps.md) with the seeds asked for (a seed N
 sets seed=N and plant.noise.seed=N), into OUT_DIR/<part>/ (the sweep file used: OUT_DIR/<part>.yaml); the tables are
@@ -22,6 +22,9 @@ Experiment 2 (sweeps/experiments_obstacle.yaml, scenarios/obstacle.yaml): each s
 The feedback variants (--only variants; sweeps/experiments_variants.yaml and experiments_variants_obstacle.yaml):
 controller.feedback paper, lab_code, phase_reset and tegotae, each from the in-phase start and from random CPG
 phases, and over the 92 mm box with the reflexes.
+Owaki's rule (--only tegotae; sweeps/experiments_tegotae.yaml and experiments_tegotae_obstacle.yaml,
+scenarios/flat_tegotae.yaml): Experiment 1's arms (both steps, a fixed sigma, random CPG phases, MI 0.14-0.22) and
+the 92 mm box with and without the reflexes.
 Writes OUT_DIR/experiments.md (the tables) and the sweeps' folders (a second call reuses their completed runs, so it
 only redraws). Takes a few minutes (a 20 s run takes about 1 s).
 """
@@ -190,13 +193,40 @@ def variants(out, seeds, orch, workers):
     return md + [""]
 
 
+def tegotae(out, seeds, orch, workers):
+    """Experiment 1's arms and Experiment 2 with Owaki's rule (scenarios/flat_tegotae.yaml)."""
+    flat = sweep(out, "tegotae", seeds, orch, workers)
+    box = sweep(out, "tegotae_obstacle", seeds, orch, workers)
+    pick = lambda rows, label: [r for r in rows if r["label"] == label]  # noqa: E731
+    md = ["## Owaki's rule (scenarios/flat_tegotae.yaml)", "", GROUP_HEAD[0].format(w=10), GROUP_HEAD[1],
+          group_row("in phase, step 1.39 ms (substeps 12)", pick(flat, "substeps=12"), 10),
+          group_row("in phase, step halved (substeps 24)", pick(flat, "substeps=24"), 10),
+          group_row("fixed sigma 3.0, in phase", pick(flat, "fixed"), 10),
+          group_row("random CPG phases (20 s after the drop)", pick(flat, "random"), 20),
+          group_row("fixed sigma 3.0, random CPG phases", pick(flat, "fixed_random"), 20)]
+    for v in ("0.14", "0.16", "0.18", "0.20", "0.22"):
+        md.append(group_row(f"MI {v}", pick(flat, f"MI={v}"), 10))
+    md += ["", "### Per seed: in phase, both steps", ""] + per_seed_table(
+        [r for r in flat if r["label"].startswith("substeps=")], "step") + [""]
+    md += ["### Per seed: random CPG phases", ""] + per_seed_table(pick(flat, "random")) + [""]
+    md += ["### The 92 mm box (scenarios/obstacle_tegotae.yaml)", "",
+           "| reflexes | crossed | fell | furthest x m |", "|---|---|---|---|"]
+    for label, name in (("reflexes", "on"), ("no_reflexes", "off")):
+        rows = pick(box, label)
+        xs = [num(r.get("obstacle.x_max")) for r in rows if num(r.get("obstacle.x_max")) is not None]
+        md.append(f"| {name} | {sum(yes(r.get('obstacle.crossed')) for r in rows)}/{len(rows)} | "
+                  f"{sum(yes(r['fell']) for r in rows)}/{len(rows)} | "
+                  f"{f(min(xs)) + '-' + f(max(xs)) if xs else '-'} |")
+    return md + [""]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("out")
     ap.add_argument("--seeds", default="1-10")
     ap.add_argument("--orchestrator", default=os.path.join(REPO, "build", "bin", "orchestrator"))
     ap.add_argument("--workers", type=int, help="local workers of each sweep (default: one per core)")
-    ap.add_argument("--only", default="flat,attractor,obstacle,variants")
+    ap.add_argument("--only", default="flat,attractor,obstacle,variants,tegotae")
     a = ap.parse_args()
     if not os.access(a.orchestrator, os.X_OK):
         sys.exit(f"experiments: no orchestrator at {a.orchestrator} (build first: bash scripts/build.sh)")
@@ -265,6 +295,8 @@ def main():
         md += ["", f"Seed {seeds[0]} side by side: `{os.path.join(a.out, 'obstacle', 'compare.md')}`.", ""]
     if "variants" in only:
         md += variants(a.out, seeds, a.orchestrator, a.workers)
+    if "tegotae" in only:
+        md += tegotae(a.out, seeds, a.orchestrator, a.workers)
     path = os.path.join(a.out, "experiments.md")
     with open(path, "w") as fh:
         fh.write("\n".join(md) + "\n")

@@ -19,7 +19,8 @@ summary.json). With --objective both, each seed's score is the gait's on --scena
 --box-scenario, the same settings in both (a gait that walks the flat and climbs). With --objective selforg the
 scenario runs the paper's mode (or a feedback variant) and a seed is scored against the paper's Experiment 1
 (selforg_shortfall: the relative phases' distance to the paper's band, the phase std, the convergence time, the
-speed, duty and clearance; 12 for a fall). Writes OUT_DIR/log.jsonl (one
+speed, duty and clearance; 12 for a fall); --hind-lag LO:HI sets the band of each hind leg's lag after its fore leg
+(0.15:0.5, the diagonal-sequence side of the trot; 0.35:0.65, a walk near the trot on either side). Writes OUT_DIR/log.jsonl (one
 line per candidate: score, settings, per-seed figures) and prints the best candidate each generation. The margins
 inside the targets keep the search off their edges.
 """
@@ -80,11 +81,11 @@ def circ(d):
     return min(d, 1.0 - d)
 
 
-def selforg_shortfall(f, speed):
+def selforg_shortfall(f, speed, hind_lag=(0.15, 0.5)):
     """How far a seed is from the paper's Experiment 1: 12 for a fall or a failed run (above any run that stands);
     otherwise the relative
     phases' distance to the paper's band (LF-RF and LH-RH within 0.15 of 0.5, each hind leg 0.15-0.5 cycle after its
-    fore leg), the final window's largest phase std beyond 0.05, the convergence time beyond 10 s after the drop
+    fore leg, or the --hind-lag band), the final window's largest phase std beyond 0.05, the convergence time beyond 10 s after the drop
     (1 if not converged), the speed short of --speed, duty above 0.85 and clearance under 30 mm."""
     if f is None or f["fell"]:
         return 12.0
@@ -96,7 +97,8 @@ def selforg_shortfall(f, speed):
         band += max(0.0, circ(p["LF_RF"] - 0.5) - 0.15) + max(0.0, circ(p["LH_RH"] - 0.5) - 0.15)
         for k in ("RH_after_RF", "LH_after_LF"):
             lag = p[k] % 1.0
-            band += 0.0 if 0.15 <= lag <= 0.5 else min(circ(lag - 0.15), circ(lag - 0.5))
+            lo, hi = hind_lag
+            band += 0.0 if lo <= lag <= hi else min(circ(lag - lo), circ(lag - hi))
     stable = 3.0 if f["std"] is None else min(3.0, max(0.0, f["std"] - 0.05) / 0.05)
     late = 1.0 if not f["converged"] else max(0.0, f["t_conv"] - 10.0) / 10.0
     return (4 * band + stable + late + 2 * max(0.0, speed - max(0.0, f["v"])) / speed + 5 * max(0.0, f["dmax"] - 0.85)
@@ -175,7 +177,7 @@ class Search:
         if kind == "box":
             return box_shortfall(f)
         if kind == "selforg":
-            return selforg_shortfall(f, self.a.speed)
+            return selforg_shortfall(f, self.a.speed, self.a.hind_lag)
         return shortfall(f, self.a.speed, self.a.pieces_weight, self.a.gait)
 
     def score(self, x, pool):
@@ -209,6 +211,9 @@ def main():
     ap.add_argument("--gait", choices=GAITS,
                     help="the gait's footfalls must be this one: 10 times each relative phase's circular distance "
                          "to it beyond 0.08 cycle is added to the score")
+    ap.add_argument("--hind-lag", default="0.15:0.5", metavar="LO:HI",
+                    help="--objective selforg: the band of each hind leg's lag after its fore leg, cycles (the "
+                         "paper's walk as the issue reads it: 0.15:0.5; a walk near the trot on either side: 0.35:0.65)")
     ap.add_argument("--range", action="append", default=[], metavar="KEY=LO:HI:START")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a fixed override of every run")
     ap.add_argument("--seeds", default="1,2,3,4,5")
@@ -223,6 +228,13 @@ def main():
         sys.exit("es_search: --objective both needs --box-scenario")
     if a.objective == "box":
         a.box_scenario = a.scenario
+    spec = a.hind_lag
+    try:
+        a.hind_lag = tuple(float(x) for x in spec.split(":"))
+        if len(a.hind_lag) != 2 or not 0 <= a.hind_lag[0] < a.hind_lag[1] <= 1:
+            raise ValueError
+    except ValueError:
+        sys.exit(f"es_search: --hind-lag {spec}: expected LO:HI with 0 <= LO < HI <= 1")
     search = Search(a)
     n = len(search.ranges)
     mu = max(1, a.pop // 2)

@@ -61,6 +61,34 @@ TEST(SelfOrganisation, FlatExperimentOverSixSeedsDropsWithoutFallingEveryLegStep
   EXPECT_GE(median, 0.03);
 }
 
+// Owaki's Tegotae rule in place of Eq. 1 (scenarios/flat_tegotae.yaml, docs/experiments.md): from the same in-phase
+// start each leg's own load organises the legs into the paper's walk. Measured on seeds 1-10: 9 of 10 converged
+// within the 20 s, each hind leg 0.41-0.45 cycle after its fore leg and left and right 0.46-0.52 apart, none fell;
+// seeds 1-6 all converged. Asserted over six seeds with one to spare, so that a change which breaks the
+// self-organisation fails here.
+TEST(SelfOrganisation, OwakisRuleOrganisesThePapersWalkFromInPhaseOverSixSeeds) {
+  int walked = 0;
+  for (int seed = 1; seed <= 6; ++seed) {
+    const std::string dir = fresh_dir("tegotae_" + std::to_string(seed));
+    auto argv = orchestrator_run("inprocess", dir, test_domain(),
+                                 {"seed=" + std::to_string(seed), "plant.noise.seed=" + std::to_string(seed)});
+    argv.at(2) = kSrc + "/scenarios/flat_tegotae.yaml";
+    std::string log;
+    ASSERT_EQ(run(argv, &log), 0) << log;
+    const Json s = Json::parse(slurp(dir + "/summary.json"));
+    EXPECT_FALSE(s.at("stability").at("fell").as_bool()) << "seed " << seed;
+    const Json& c = s.at("gait").at("checks");
+    const bool walk = c.at("stable").as_bool() && c.at("lf_rf_alternate").as_bool() &&
+                      c.at("lh_rh_alternate").as_bool() && c.at("rh_follows_rf").as_bool() &&
+                      c.at("lh_follows_lf").as_bool();
+    const Json& p = s.at("gait").at("phase_differences");
+    std::cout << "seed " << seed << ": " << (walk ? "the paper's walk" : "not the paper's walk") << ", RH after RF "
+              << p.at("RH_after_RF").as_number() << ", LF-RF " << p.at("LF_RF").as_number() << "\n";
+    walked += walk;
+  }
+  EXPECT_GE(walked, 5);
+}
+
 TEST(SelfOrganisation, TheMainJobOverDdsIsTheInProcessRunOfItsSeed) {
   const std::string dds = fresh_dir("main_job_dds"), inp = fresh_dir("main_job_inproc");
   std::string log;
