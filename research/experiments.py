@@ -23,7 +23,7 @@ The feedback variants (--only variants; sweeps/experiments_variants.yaml and exp
 controller.feedback paper, lab_code, phase_reset and tegotae, each from the in-phase start and from random CPG
 phases, and over the 92 mm box with the reflexes.
 Owaki's rule (--only tegotae; sweeps/experiments_tegotae.yaml and experiments_tegotae_obstacle.yaml,
-scenarios/flat_tegotae.yaml): Experiment 1's arms (both steps, a fixed sigma, random CPG phases, MI 0.14-0.22) and
+scenarios/flat_tegotae.yaml): Experiment 1's arms (both steps, a fixed sigma, random CPG phases, MI 0.12-0.20) and
 the 92 mm box with and without the reflexes.
 Writes OUT_DIR/experiments.md (the tables) and the sweeps' folders (a second call reuses their completed runs, so it
 only redraws). Takes a few minutes (a 20 s run takes about 1 s).
@@ -204,7 +204,7 @@ def tegotae(out, seeds, orch, workers):
           group_row("fixed sigma 3.0, in phase", pick(flat, "fixed"), 10),
           group_row("random CPG phases (20 s after the drop)", pick(flat, "random"), 20),
           group_row("fixed sigma 3.0, random CPG phases", pick(flat, "fixed_random"), 20)]
-    for v in ("0.14", "0.16", "0.18", "0.20", "0.22"):
+    for v in ("0.12", "0.14", "0.16", "0.18", "0.20"):
         md.append(group_row(f"MI {v}", pick(flat, f"MI={v}"), 10))
     md += ["", "### Per seed: in phase, both steps", ""] + per_seed_table(
         [r for r in flat if r["label"].startswith("substeps=")], "step") + [""]

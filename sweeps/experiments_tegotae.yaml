@@ -11,9 +11,9 @@ cases:
   # 0.08 at the drop and about 0.12-0.15 later, so 1.9 rising to 2.9-3.6; a fixed 3.0 is within that band.
   fixed: {controller.learning: 0, controller.tegotae_sigma: 3.0}
   fixed_random: {controller.learning: 0, controller.tegotae_sigma: 3.0, cpg_start: random}
-  MI=0.14: {controller.MI: 0.14}                   # MI about the scenario's 0.18
+  MI=0.12: {controller.MI: 0.12}                   # MI below the scenario's 0.18 (0.2 is MI's upper limit)
+  MI=0.14: {controller.MI: 0.14}
   MI=0.16: {controller.MI: 0.16}
   MI=0.18: {controller.MI: 0.18}
   MI=0.20: {controller.MI: 0.20}
-  MI=0.22: {controller.MI: 0.22}
 seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]

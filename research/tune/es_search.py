@@ -20,7 +20,8 @@ summary.json). With --objective both, each seed's score is the gait's on --scena
 scenario runs the paper's mode (or a feedback variant) and a seed is scored against the paper's Experiment 1
 (selforg_shortfall: the relative phases' distance to the paper's band, the phase std, the convergence time, the
 speed, duty and clearance; 12 for a fall); --hind-lag LO:HI sets the band of each hind leg's lag after its fore leg
-(0.15:0.5, the diagonal-sequence side of the trot; 0.35:0.65, a walk near the trot on either side). Writes OUT_DIR/log.jsonl (one
+(0.15:0.5, the diagonal-sequence side of the trot; 0.35:0.65, a walk near the trot on either side) and
+--late-weight the weight of the convergence time. Writes OUT_DIR/log.jsonl (one
 line per candidate: score, settings, per-seed figures) and prints the best candidate each generation. The margins
 inside the targets keep the search off their edges.
 """
@@ -81,12 +82,12 @@ def circ(d):
     return min(d, 1.0 - d)
 
 
-def selforg_shortfall(f, speed, hind_lag=(0.15, 0.5)):
+def selforg_shortfall(f, speed, hind_lag=(0.15, 0.5), late_weight=1.0):
     """How far a seed is from the paper's Experiment 1: 12 for a fall or a failed run (above any run that stands);
-    otherwise the relative
-    phases' distance to the paper's band (LF-RF and LH-RH within 0.15 of 0.5, each hind leg 0.15-0.5 cycle after its
-    fore leg, or the --hind-lag band), the final window's largest phase std beyond 0.05, the convergence time beyond 10 s after the drop
-    (1 if not converged), the speed short of --speed, duty above 0.85 and clearance under 30 mm."""
+    otherwise the sum of the relative phases' distance to the paper's band (LF-RF and LH-RH within 0.15 of 0.5, each
+    hind leg 0.15-0.5 cycle after its fore leg, or the --hind-lag band) times 4, the final window's largest phase std
+    beyond 0.05, the convergence time beyond 10 s after the drop (1 if not converged) times --late-weight, the speed
+    short of --speed, duty above 0.85 and clearance under 30 mm."""
     if f is None or f["fell"]:
         return 12.0
     p = f["phases"]
@@ -101,7 +102,8 @@ def selforg_shortfall(f, speed, hind_lag=(0.15, 0.5)):
             band += 0.0 if lo <= lag <= hi else min(circ(lag - lo), circ(lag - hi))
     stable = 3.0 if f["std"] is None else min(3.0, max(0.0, f["std"] - 0.05) / 0.05)
     late = 1.0 if not f["converged"] else max(0.0, f["t_conv"] - 10.0) / 10.0
-    return (4 * band + stable + late + 2 * max(0.0, speed - max(0.0, f["v"])) / speed + 5 * max(0.0, f["dmax"] - 0.85)
+    slow = max(0.0, speed - max(0.0, f["v"])) / speed
+    return (4 * band + stable + late_weight * late + 2 * slow + 5 * max(0.0, f["dmax"] - 0.85)
             + max(0.0, 0.03 - f["cl"]) / 0.03)
 
 
@@ -177,7 +179,7 @@ class Search:
         if kind == "box":
             return box_shortfall(f)
         if kind == "selforg":
-            return selforg_shortfall(f, self.a.speed, self.a.hind_lag)
+            return selforg_shortfall(f, self.a.speed, self.a.hind_lag, self.a.late_weight)
         return shortfall(f, self.a.speed, self.a.pieces_weight, self.a.gait)
 
     def score(self, x, pool):
@@ -213,7 +215,9 @@ def main():
                          "to it beyond 0.08 cycle is added to the score")
     ap.add_argument("--hind-lag", default="0.15:0.5", metavar="LO:HI",
                     help="--objective selforg: the band of each hind leg's lag after its fore leg, cycles (the "
-                         "paper's walk as the issue reads it: 0.15:0.5; a walk near the trot on either side: 0.35:0.65)")
+                         "paper's walk: 0.15:0.5; a walk near the trot on either side: 0.35:0.65)")
+    ap.add_argument("--late-weight", type=float, default=1.0,
+                    help="--objective selforg: the weight of the convergence time beyond 10 s after the drop")
     ap.add_argument("--range", action="append", default=[], metavar="KEY=LO:HI:START")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a fixed override of every run")
     ap.add_argument("--seeds", default="1,2,3,4,5")
