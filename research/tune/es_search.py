@@ -35,6 +35,9 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from walk_search import band_dist  # noqa: E402  (the circular distance to the paper's band)
+
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
@@ -76,12 +79,6 @@ def selforg_figures(summary):
                 v=summary["motion"]["speed_last5_mps"] or 0.0, dmax=max(duty), cl=min(clear), name=g["name"])
 
 
-def circ(d):
-    """Circular distance of d (cycles) to 0."""
-    d = d % 1.0
-    return min(d, 1.0 - d)
-
-
 def selforg_shortfall(f, speed, hind_lag=(0.15, 0.5), late_weight=1.0):
     """How far a seed is from the paper's Experiment 1: 12 for a fall or a failed run (above any run that stands);
     otherwise the sum of the relative phases' distance to the paper's band (LF-RF and LH-RH within 0.15 of 0.5, each
@@ -91,15 +88,11 @@ def selforg_shortfall(f, speed, hind_lag=(0.15, 0.5), late_weight=1.0):
     if f is None or f["fell"]:
         return 12.0
     p = f["phases"]
-    band = 0.0
     if None in p.values():
         band = 2.0
     else:
-        band += max(0.0, circ(p["LF_RF"] - 0.5) - 0.15) + max(0.0, circ(p["LH_RH"] - 0.5) - 0.15)
-        for k in ("RH_after_RF", "LH_after_LF"):
-            lag = p[k] % 1.0
-            lo, hi = hind_lag
-            band += 0.0 if lo <= lag <= hi else min(circ(lag - lo), circ(lag - hi))
+        band = (band_dist(p["LF_RF"], 0.35, 0.65) + band_dist(p["LH_RH"], 0.35, 0.65)
+                + band_dist(p["RH_after_RF"], *hind_lag) + band_dist(p["LH_after_LF"], *hind_lag))
     stable = 3.0 if f["std"] is None else min(3.0, max(0.0, f["std"] - 0.05) / 0.05)
     late = 1.0 if not f["converged"] else max(0.0, f["t_conv"] - 10.0) / 10.0
     slow = max(0.0, speed - max(0.0, f["v"])) / speed

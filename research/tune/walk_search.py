@@ -30,8 +30,7 @@ def band_dist(v, lo, hi):
     v %= 1.0
     if lo <= v <= hi:
         return 0.0
-    d = min(abs(v - lo), abs(v - hi), abs(v + 1 - lo), abs(v - 1 - hi))
-    return min(d, 0.5)
+    return min(min((v - e) % 1.0, (e - v) % 1.0) for e in (lo, hi))
 
 
 def walk_error(f):
