@@ -161,8 +161,10 @@ class Search:
         if p.returncode == 0:
             with open(os.path.join(d, "summary.json")) as f:
                 summary = json.load(f)
-        elif "bad scenario" in p.stderr:
-            sys.exit(p.stderr.strip())
+        elif "bad scenario" in p.stderr and "unknown key" in p.stderr:
+            sys.exit(p.stderr.strip())  # a mistyped key: every candidate would fail alike
+        # Any other refusal (a value or a combination of the ranges outside the scenario's checks) scores the
+        # candidate's run as failed, as a fall.
         shutil.rmtree(d, ignore_errors=True)
         if kind == "box":
             return box_figures(summary)
