@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <initializer_list>
 #include <string>
 #include <sys/wait.h>
 #include <thread>
@@ -80,6 +81,19 @@ inline Proc start(const std::vector<std::string>& argv, const std::string& out) 
     _exit(127);
   }
   return p;
+}
+
+// The run's processes for an attached run on `domain`, their output in TempDir()/<name>_<process>.txt: the
+// simulator first, then the body reflex and a leg controller for each of `legs`.
+inline std::vector<Proc> start_run_processes(const std::string& name, int domain,
+                                             std::initializer_list<const char*> legs) {
+  const std::string d = std::to_string(domain), at = ::testing::TempDir() + "/" + name;
+  std::vector<Proc> procs;
+  procs.push_back(start({kBin + "/simulator", "--domain", d}, at + "_sim.txt"));
+  procs.push_back(start({kBin + "/body_reflex", "--domain", d}, at + "_br.txt"));
+  for (const char* leg : legs)
+    procs.push_back(start({kBin + "/leg_controller", "--leg", leg, "--domain", d}, at + "_" + leg + ".txt"));
+  return procs;
 }
 
 // Waits up to `timeout` for p to exit; returns its waitpid status, or -1 on timeout.

@@ -251,17 +251,11 @@ long expect_run_unaffected(const std::string& name, int domain,
   const std::string inp = fresh_dir(name + "_inproc"), dds = fresh_dir(name + "_dds");
   std::string log;
   EXPECT_EQ(run(orchestrator_run("inprocess", inp, domain, sets), &log), 0) << log;
-  const std::string d = std::to_string(domain);
   long crafted = 0;
   for (int attempt = 1; attempt <= 3; ++attempt) {
     fs::remove_all(dds);
     Intruder intruder(domain);
-    std::vector<Proc> procs;
-    procs.push_back(start({kBin + "/simulator", "--domain", d}, ::testing::TempDir() + "/" + name + "_sim.txt"));
-    procs.push_back(start({kBin + "/body_reflex", "--domain", d}, ::testing::TempDir() + "/" + name + "_br.txt"));
-    for (const char* leg : {"RF", "RH", "LF", "LH"})
-      procs.push_back(start({kBin + "/leg_controller", "--leg", leg, "--domain", d},
-                            ::testing::TempDir() + "/" + name + "_" + leg + ".txt"));
+    const std::vector<Proc> procs = start_run_processes(name, domain, {"RF", "RH", "LF", "LH"});
     const bool matched = intruder.wait_matched(std::chrono::seconds(30));
     EXPECT_TRUE(matched) << "the intruder's writers were not matched by the run's processes within 30 s";
     auto argv = orchestrator_run("dds", dds, domain, sets);
@@ -467,17 +461,11 @@ class PlayedLeg {
 // the orchestrator does for the processes it starts itself.
 ::testing::AssertionResult run_with_played_leg(PlayedLeg& leg, const std::string& name, const std::string& dir) {
   const int domain = test_domain();
-  const std::string d = std::to_string(domain);
   std::string failure;
   for (int attempt = 1; attempt <= 3; ++attempt) {
     fs::remove_all(dir);
     leg.restart();
-    std::vector<Proc> procs;
-    procs.push_back(start({kBin + "/simulator", "--domain", d}, ::testing::TempDir() + "/" + name + "_sim.txt"));
-    procs.push_back(start({kBin + "/body_reflex", "--domain", d}, ::testing::TempDir() + "/" + name + "_br.txt"));
-    for (const char* L : {"RH", "LF", "LH"})
-      procs.push_back(start({kBin + "/leg_controller", "--leg", L, "--domain", d},
-                            ::testing::TempDir() + "/" + name + "_" + L + ".txt"));
+    const std::vector<Proc> procs = start_run_processes(name, domain, {"RH", "LF", "LH"});  // RF is `leg`
     auto argv = orchestrator_run("dds", dir, domain, {"duration=3", "hold_until=1"});
     argv.push_back("--attach");
     const Proc orch = start(argv, ::testing::TempDir() + "/" + name + "_orch.txt");
