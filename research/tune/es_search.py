@@ -166,9 +166,7 @@ class Search:
         # Any other refusal (a value or a combination of the ranges outside the scenario's checks) scores the
         # candidate's run as failed, as a fall.
         shutil.rmtree(d, ignore_errors=True)
-        if kind == "box":
-            return box_figures(summary)
-        return selforg_figures(summary) if kind == "selforg" else figures(summary)
+        return {"gait": figures, "box": box_figures, "selforg": selforg_figures}[kind](summary)
 
     def shortfall(self, kind, f):
         if kind == "box":
