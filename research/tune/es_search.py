@@ -19,11 +19,13 @@ summary.json). With --objective both, each seed's score is the gait's on --scena
 --box-scenario, the same settings in both (a gait that walks the flat and climbs). With --objective selforg the
 scenario runs the paper's mode (or a feedback variant) and a seed is scored against the paper's Experiment 1
 (selforg_shortfall: the relative phases' distance to the paper's band, the phase std, the convergence time, the
-speed, duty and clearance; 12 for a fall); --hind-lag LO:HI sets the band of each hind leg's lag after its fore leg
-(0.15:0.5, the diagonal-sequence side of the trot; 0.35:0.65, a walk near the trot on either side) and
---late-weight the weight of the convergence time. Writes OUT_DIR/log.jsonl (one
-line per candidate: score, settings, per-seed figures) and prints the best candidate each generation. The margins
-inside the targets keep the search off their edges.
+speed, duty and clearance, with a 5 mm margin; 12 for a fall); --hind-lag LO:HI sets the band of each hind leg's
+lag after its fore leg (0.15:0.5, the diagonal-sequence side of the trot; 0.35:0.65, a walk near the trot on either
+side) and --late-weight the weight of the convergence time. Each --arm (a list of KEY=VALUE, e.g. plant.substeps=24 or
+cpg_start=random) runs every seed again with its overrides, and the score is the mean over arms and seeds: a setting
+that only works at one physics step or from the in-phase start alone then scores as it should. Writes
+OUT_DIR/log.jsonl (one line per candidate: score, settings, per-case figures, the cases as [arm, seed]) and prints
+the best candidate each generation. The margins inside the targets keep the search off their edges.
 """
 import argparse
 import json
@@ -84,7 +86,8 @@ def selforg_shortfall(f, speed, hind_lag=(0.15, 0.5), late_weight=1.0):
     otherwise the sum of the relative phases' distance to the paper's band (LF-RF and LH-RH within 0.15 of 0.5, each
     hind leg 0.15-0.5 cycle after its fore leg, or the --hind-lag band) times 4, the final window's largest phase std
     beyond 0.05, the convergence time beyond 10 s after the drop (1 if not converged) times --late-weight, the speed
-    short of --speed, duty above 0.85 and clearance under 30 mm."""
+    short of --speed, duty above 0.85, and three times the lowest foot's clearance under 35 mm over 30 mm (the
+    target's 30 mm with a margin: a search scored at 30 mm settled its feet at 24-34 mm)."""
     if f is None or f["fell"]:
         return 12.0
     p = f["phases"]
@@ -97,7 +100,7 @@ def selforg_shortfall(f, speed, hind_lag=(0.15, 0.5), late_weight=1.0):
     late = 1.0 if not f["converged"] else max(0.0, f["t_conv"] - 10.0) / 10.0
     slow = max(0.0, speed - max(0.0, f["v"])) / speed
     return (4 * band + stable + late_weight * late + 2 * slow + 5 * max(0.0, f["dmax"] - 0.85)
-            + max(0.0, 0.03 - f["cl"]) / 0.03)
+            + 3 * max(0.0, 0.035 - f["cl"]) / 0.03)
 
 
 def box_figures(summary):
@@ -142,6 +145,13 @@ class Search:
         if not self.ranges:
             sys.exit("es_search: give at least one --range")
         self.seeds = [int(s) for s in a.seeds.split(",")]
+        # Each arm runs every seed: (arm's overrides, seed), the scenario as is when no --arm is given.
+        arms = [[kv for kv in arm.split(",") if kv] for arm in (a.arm or [""])]
+        for arm in arms:
+            for kv in arm:
+                if "=" not in kv:
+                    sys.exit(f"es_search: --arm {','.join(arm)}: expected KEY=VALUE[,KEY=VALUE...]")
+        self.cases = [(arm, seed) for arm in arms for seed in self.seeds]
         self.count = 0
         os.makedirs(a.out, exist_ok=True)
 
@@ -149,11 +159,11 @@ class Search:
         return [f"{k}={lo + (hi - lo) * xi:.5g}" for (k, lo, hi, _), xi in zip(self.ranges, x)]
 
     def run(self, job):
-        sets, seed, d, kind = job
+        sets, (arm, seed), d, kind = job
         scenario = self.a.box_scenario if kind == "box" else self.a.scenario
         cmd = [self.a.orchestrator, "run", scenario, "--mode", "inprocess", "--no-figures", "--out", d,
                "--set", f"seed={seed}", "--set", f"plant.noise.seed={seed}"]
-        for s in self.a.set + sets:
+        for s in self.a.set + arm + sets:
             cmd += ["--set", s]
         shutil.rmtree(d, ignore_errors=True)
         p = subprocess.run(cmd, capture_output=True, text=True)
@@ -179,15 +189,16 @@ class Search:
         self.count += 1
         sets = self.settings(x)
         kinds = {"gait": ["gait"], "box": ["box"], "both": ["gait", "box"], "selforg": ["selforg"]}[self.a.objective]
-        jobs = [(sets, s, os.path.join(self.a.out, "runs", f"{self.count}-{k}-{s}"), k)
-                for k in kinds for s in self.seeds]
+        jobs = [(sets, c, os.path.join(self.a.out, "runs", f"{self.count}-{k}-{i}"), k)
+                for k in kinds for i, c in enumerate(self.cases)]
         results = list(pool.map(self.run, jobs))
-        per_seed = [dict(zip(kinds, results[i::len(self.seeds)])) for i in range(len(self.seeds))]
+        per_seed = [dict(zip(kinds, results[i::len(self.cases)])) for i in range(len(self.cases))]
         total = float(np.mean([sum(self.shortfall(k, f[k]) for k in kinds) for f in per_seed]))
         if len(kinds) == 1:
             per_seed = [f[kinds[0]] for f in per_seed]
         with open(os.path.join(self.a.out, "log.jsonl"), "a") as f:
-            f.write(json.dumps(dict(score=total, sets=sets, seeds=self.seeds, figures=per_seed)) + "\n")
+            cases = [[",".join(arm), seed] for arm, seed in self.cases]
+            f.write(json.dumps(dict(score=total, sets=sets, seeds=self.seeds, cases=cases, figures=per_seed)) + "\n")
         return total
 
 
@@ -214,6 +225,10 @@ def main():
     ap.add_argument("--range", action="append", default=[], metavar="KEY=LO:HI:START")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a fixed override of every run")
     ap.add_argument("--seeds", default="1,2,3,4,5")
+    ap.add_argument("--arm", action="append", metavar="KEY=VALUE[,KEY=VALUE...]",
+                    help="an arm of every candidate: these overrides, run over every seed, the score the mean over "
+                         "arms and seeds (repeatable; an empty one is the scenario as is; default: one such arm), "
+                         "e.g. --arm '' --arm plant.substeps=24 --arm cpg_start=random")
     ap.add_argument("--gens", type=int, default=12)
     ap.add_argument("--pop", type=int, default=10)
     ap.add_argument("--sigma", type=float, default=0.12, help="the first step, in units of each range")
