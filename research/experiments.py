@@ -3,7 +3,7 @@
 
 Usage (Debian's /usr/bin/python3; the build's orchestrator, analyze_run and tools/report.py):
   research/experiments.py OUT_DIR [--seeds 1-10] [--orchestrator build/bin/orchestrator] [--workers N]
-                       [--only flat,attractor,obstacle,variants,tegotae]
+                       [--only flat,attractor,obstacle,variants,tegotae,steps]
 
 Each part is a sweep file of sweeps/ run by `orchestrator sweep` (docs/sweeps.md) with the seeds asked for (a seed N
 sets seed=N and plant.noise.seed=N), into OUT_DIR/<part>/ (the sweep file used: OUT_DIR/<part>.yaml); the tables are
@@ -22,9 +22,11 @@ Experiment 2 (sweeps/experiments_obstacle.yaml, scenarios/obstacle.yaml): each s
 The feedback variants (--only variants; sweeps/experiments_variants.yaml and experiments_variants_obstacle.yaml):
 controller.feedback paper, lab_code, phase_reset and tegotae, each from the in-phase start and from random CPG
 phases, and over the 92 mm box with the reflexes.
-Owaki's rule (--only tegotae; sweeps/experiments_tegotae.yaml and experiments_tegotae_obstacle.yaml,
-scenarios/flat_tegotae.yaml): Experiment 1's arms (both steps, a fixed sigma, random CPG phases, MI 0.12-0.20) and
-the 92 mm box with and without the reflexes.
+Owaki's rule (--only tegotae; sweeps/experiments_tegotae.yaml, experiments_tegotae_steady.yaml and
+experiments_tegotae_obstacle.yaml, scenarios/flat_tegotae.yaml and flat_tegotae_steady.yaml): Experiment 1's arms (both steps, a fixed sigma, random CPG phases, 40 s after the drop,
+MI 0.04-0.20) and the 92 mm box with and without the reflexes, stage by stage; OUT_DIR/tegotae_window_std.png.
+The physics step (--only steps; sweeps/experiments_steps.yaml and experiments_steps_imposed.yaml): Owaki's walk (the
+first 6 seeds) and the imposed open-loop walk (the first 3) at 12, 24, 48 and 96 substeps; OUT_DIR/steps.png.
 Writes OUT_DIR/experiments.md (the tables) and the sweeps' folders (a second call reuses their completed runs, so it
 only redraws). Takes a few minutes (a 20 s run takes about 1 s).
 """
@@ -161,13 +163,84 @@ GROUP_HEAD = ["| arm | converged | within {w} s | fell | median t_conv (s) | gai
               "|---|---|---|---|---|---|---|---|---|"]
 
 
-def obstacle(out, seeds, orch, workers):
-    """Per seed, with and without the reflexes: (seed, "true"/"false", run folder, summary.json)."""
+def obstacle(out, part, seeds, orch, workers):
+    """The box sweep `part` per seed, with and without the reflexes: (seed, "true"/"false", run folder,
+    summary.json)."""
     rows = []
-    for r in sweep(out, "obstacle", seeds, orch, workers):
+    for r in sweep(out, part, seeds, orch, workers):
         with open(os.path.join(r["run_dir"], "summary.json")) as fh:
             rows.append((int(r["seed"]), r["reflex.enabled"].lower(), r["run_dir"], json.load(fh)))
     return sorted(rows, key=lambda x: (x[0], x[1] != "true"))
+
+
+def stage_table(rows):
+    """The box runs stage by stage (approach, climb, cross), one row per (seed, reflexes, run folder, summary)."""
+    md = ["| seed | reflexes | crossed (s after drop) | furthest x (m) | fell | stage reached | approach s | "
+          "climb: max abs pitch | climb: pitch mean | climb: max abs yaw |",
+          "|---|---|---|---|---|---|---|---|---|---|"]
+    for s, reflex, _, sm in rows:
+        ob = sm.get("obstacle") or {}
+        st = {x["name"]: x for x in ob.get("stages", [])}
+        last = ob.get("stages", [{}])[-1] if ob.get("stages") else {}
+        ap_ = st.get("approach", {})
+        cl = st.get("climb", {})
+        fell = f"yes ({f(sm['stability'].get('fall_time_s'), '{:.1f}')} s)" if ob.get("fell") else "no"
+        md.append(f"| {s} | {'on' if reflex == 'true' else 'off'} | "
+                  f"{f(ob.get('cross_after_drop_s'), '{:.1f}') if ob.get('crossed') else 'no'} | "
+                  f"{f(ob.get('x_max'))} | {fell} | "
+                  f"{last.get('name', '-')}{'' if last.get('reached', True) else ' (unfinished)'} | "
+                  f"{f((ap_.get('end_s') or 0) - (ap_.get('start_s') or 0), '{:.1f}') if ap_ else '-'} | "
+                  f"{f(cl.get('pitch_max_abs'))} | {f(cl.get('pitch_mean'))} | {f(cl.get('yaw_max_abs'))} |")
+    return md
+
+
+def window_stds(run_dir, drop, window=5.0, min_samples=3):
+    """Per RF stride of gait_phases.csv after drop + window: (time after the drop, the largest circular std of RH,
+    LF and LH over the window ending there), as the analysis's stable window (docs/analysis.md); None where a leg
+    has fewer than min_samples phases in it."""
+    with open(os.path.join(run_dir, "gait_phases.csv"), newline="") as fh:
+        rows = [(float(r["t_rf_onset"]), {L: num(r[L]) for L in ("RH", "LF", "LH")}) for r in csv.DictReader(fh)]
+    out = []
+    for t, _ in rows:
+        if t < drop + window:
+            continue
+        worst = 0.0
+        for L in ("RH", "LF", "LH"):
+            v = [p[L] for tt, p in rows if t - window <= tt <= t and p[L] is not None]
+            if len(v) < min_samples:
+                worst = None
+                break
+            c = sum(math.cos(2 * math.pi * x) for x in v) / len(v)
+            s_ = sum(math.sin(2 * math.pi * x) for x in v) / len(v)
+            R = min(1.0, math.hypot(c, s_))
+            worst = max(worst, math.sqrt(-2 * math.log(R)) / (2 * math.pi) if R > 0 else 1.0)
+        out.append((t - drop, worst))
+    return out
+
+
+def window_std_figure(groups, path, drop=4.0):
+    """One panel per group (label: rows with run_dir): each seed's window_stds against time, the 0.05 limit."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    cols = min(2, len(groups))
+    rows_n = (len(groups) + cols - 1) // cols
+    fig, axes = plt.subplots(rows_n, cols, figsize=(6 * cols, 3.4 * rows_n), sharex=True, sharey=True, squeeze=False)
+    for ax, (label, rows) in zip(axes.flat, groups.items()):
+        for r in rows:
+            pts = [(t, v) for t, v in window_stds(r["run_dir"], drop) if v is not None]
+            if pts:
+                ax.plot(*zip(*pts), lw=0.8, alpha=0.7)
+        ax.axhline(0.05, color="k", ls="--", lw=1)
+        ax.set_title(label)
+        ax.set_ylim(0, 0.15)
+    for ax in axes[-1]:
+        ax.set_xlabel("s after the drop (end of the 5 s window)")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("largest phase std (cycle)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 VARIANTS = ("paper", "lab_code", "phase_reset", "tegotae")
@@ -196,28 +269,101 @@ def variants(out, seeds, orch, workers):
 def tegotae(out, seeds, orch, workers):
     """Experiment 1's arms and Experiment 2 with Owaki's rule (scenarios/flat_tegotae.yaml)."""
     flat = sweep(out, "tegotae", seeds, orch, workers)
-    box = sweep(out, "tegotae_obstacle", seeds, orch, workers)
+    box = obstacle(out, "tegotae_obstacle", seeds, orch, workers)
     pick = lambda rows, label: [r for r in rows if r["label"] == label]  # noqa: E731
     md = ["## Owaki's rule (scenarios/flat_tegotae.yaml)", "", GROUP_HEAD[0].format(w=10), GROUP_HEAD[1],
           group_row("in phase, step 1.39 ms (substeps 12)", pick(flat, "substeps=12"), 10),
           group_row("in phase, step halved (substeps 24)", pick(flat, "substeps=24"), 10),
           group_row("fixed sigma 3.0, in phase", pick(flat, "fixed"), 10),
           group_row("random CPG phases (20 s after the drop)", pick(flat, "random"), 20),
-          group_row("fixed sigma 3.0, random CPG phases", pick(flat, "fixed_random"), 20)]
-    for v in ("0.12", "0.14", "0.16", "0.18", "0.20"):
+          group_row("fixed sigma 3.0, random CPG phases", pick(flat, "fixed_random"), 20),
+          group_row("in phase, 40 s after the drop", pick(flat, "long"), 10),
+          group_row("in phase, 40 s after the drop, step halved", pick(flat, "long_substeps=24"), 10)]
+    for v in ("0.04", "0.06", "0.08", "0.10", "0.12", "0.14", "0.16", "0.18", "0.20"):
         md.append(group_row(f"MI {v}", pick(flat, f"MI={v}"), 10))
+    steady = sweep(out, "tegotae_steady", seeds, orch, workers)
+    md += ["", "### The steadier settings (scenarios/flat_tegotae_steady.yaml)", "", GROUP_HEAD[0].format(w=10),
+           GROUP_HEAD[1],
+           group_row("in phase, step 1.39 ms (substeps 12)", pick(steady, "substeps=12"), 10),
+           group_row("in phase, step halved (substeps 24)", pick(steady, "substeps=24"), 10),
+           group_row("random CPG phases (20 s after the drop)", pick(steady, "random"), 20),
+           group_row("fixed sigma 3.0, in phase", pick(steady, "fixed"), 10),
+           group_row("in phase, 40 s after the drop", pick(steady, "long"), 10),
+           group_row("in phase, 40 s after the drop, step halved", pick(steady, "long_substeps=24"), 10), "",
+           "#### Per seed: in phase, step 1.39 ms", ""] + per_seed_table(pick(steady, "substeps=12"))
     md += ["", "### Per seed: in phase, both steps", ""] + per_seed_table(
         [r for r in flat if r["label"].startswith("substeps=")], "step") + [""]
     md += ["### Per seed: random CPG phases", ""] + per_seed_table(pick(flat, "random")) + [""]
-    md += ["### The 92 mm box (scenarios/obstacle_tegotae.yaml)", "",
-           "| reflexes | crossed | fell | furthest x m |", "|---|---|---|---|"]
-    for label, name in (("reflexes", "on"), ("no_reflexes", "off")):
-        rows = pick(box, label)
-        xs = [num(r.get("obstacle.x_max")) for r in rows if num(r.get("obstacle.x_max")) is not None]
-        md.append(f"| {name} | {sum(yes(r.get('obstacle.crossed')) for r in rows)}/{len(rows)} | "
-                  f"{sum(yes(r['fell']) for r in rows)}/{len(rows)} | "
-                  f"{f(min(xs)) + '-' + f(max(xs)) if xs else '-'} |")
+    long_runs = {"flat_tegotae, step 1.39 ms": pick(flat, "long"),
+                 "flat_tegotae, step halved": pick(flat, "long_substeps=24"),
+                 "flat_tegotae_steady, step 1.39 ms": pick(steady, "long"),
+                 "flat_tegotae_steady, step halved": pick(steady, "long_substeps=24")}
+    window_std_figure(long_runs, os.path.join(out, "tegotae_window_std.png"))
+    md += ["### 40 s after the drop: each 5 s window's largest phase std", "",
+           f"`{os.path.join(out, 'tegotae_window_std.png')}`: per seed, the largest circular std of RH, LF and LH "
+           "over the 5 s window ending at each RF stride; a window is stable at or below 0.05.", ""]
+    md += ["### The 92 mm box (scenarios/obstacle_tegotae.yaml), stage by stage", ""] + stage_table(box)
     return md + [""]
+
+
+STEPS = ("12", "24", "48", "96")
+
+
+def step_study(out, seeds, orch, workers):
+    """The physics step's part: Owaki's walk and the imposed walk at 12-96 substeps (sweeps/experiments_steps*.yaml);
+    a table and OUT/steps.png (the walk's window std and both walks' stance pieces against the step)."""
+    walk = sweep(out, "steps", seeds, orch, workers)
+    imposed = sweep(out, "steps_imposed", seeds[:3], orch, workers)
+    pieces = lambda r: max(num(r.get(f"gait.stance_pieces_per_stride.{L}")) or 0 for L in LEGS)  # noqa: E731
+    md = ["## The physics step (sweeps/experiments_steps.yaml, experiments_steps_imposed.yaml)", "",
+          "| substeps (step ms) | Owaki's walk: converged / fell | its 5 s windows' largest phase std, median "
+          "(90th percentile), from 15 s after the drop | its stance pieces per stride (largest leg, mean) | "
+          "imposed walk: stance pieces (largest leg, mean) | imposed walk: speed m/s |",
+          "|---|---|---|---|---|---|"]
+    figs = {"median": [], "p90": [], "pieces": [], "imposed": []}
+    for n in STEPS:
+        rows = [r for r in walk if r["label"] == f"substeps={n}"]
+        up = [r for r in rows if not yes(r["fell"])]
+        stds = sorted(v for r in up for t, v in window_stds(r["run_dir"], 4.0) if t > 15 and v is not None)
+        med, p90 = (stds[len(stds) // 2], stds[int(0.9 * len(stds))]) if stds else (None, None)
+        pc = [pieces(r) for r in up]
+        imp = [r for r in imposed if r["label"] == f"substeps={n}"]
+        ipc = [pieces(r) for r in imp]
+        isp = [num(r["speed"]) for r in imp if num(r["speed"]) is not None]
+        mean = lambda v: sum(v) / len(v) if v else None  # noqa: E731
+        figs["median"].append(med)
+        figs["p90"].append(p90)
+        figs["pieces"].append(mean(pc))
+        figs["imposed"].append(mean(ipc))
+        md.append(f"| {n} ({1000 / 60 / int(n):.2f}) | {sum(yes(r['conv']) for r in rows)}/{len(rows)} / "
+                  f"{len(rows) - len(up)}/{len(rows)} | {f(med, '{:.3f}')} ({f(p90, '{:.3f}')}) | "
+                  f"{f(mean(pc))} | {f(mean(ipc))} | {f(mean(isp), '{:.3f}')} |")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import matplotlib.ticker  # noqa: F401  (matplotlib.ticker.NullFormatter below)
+    x = [1000 / 60 / int(n) for n in STEPS]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 3.6))
+    a1.plot(x, figs["median"], "o-", label="median")
+    a1.plot(x, figs["p90"], "s--", label="90th percentile")
+    a1.axhline(0.05, color="k", ls=":", lw=1)
+    a1.set_title("Owaki's walk: 5 s windows' largest phase std")
+    a1.set_ylabel("cycle")
+    a2.plot(x, figs["pieces"], "o-", label="Owaki's walk")
+    a2.plot(x, figs["imposed"], "s--", label="imposed walk (open loop)")
+    a2.axhline(1.0, color="k", ls=":", lw=1)
+    a2.set_title("stance pieces per stride (largest leg)")
+    for ax in (a1, a2):
+        ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        ax.set_xticks(x)
+        ax.set_xticklabels([f"{v:.2f}" for v in x])
+        ax.set_xlabel("physics step (ms)")
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "steps.png"), dpi=110)
+    plt.close(fig)
+    return md + ["", f"`{os.path.join(out, 'steps.png')}`: the same against the step.", ""]
 
 
 def main():
@@ -226,7 +372,7 @@ def main():
     ap.add_argument("--seeds", default="1-10")
     ap.add_argument("--orchestrator", default=os.path.join(REPO, "build", "bin", "orchestrator"))
     ap.add_argument("--workers", type=int, help="local workers of each sweep (default: one per core)")
-    ap.add_argument("--only", default="flat,attractor,obstacle,variants,tegotae")
+    ap.add_argument("--only", default="flat,attractor,obstacle,variants,tegotae,steps")
     a = ap.parse_args()
     if not os.access(a.orchestrator, os.X_OK):
         sys.exit(f"experiments: no orchestrator at {a.orchestrator} (build first: bash scripts/build.sh)")
@@ -273,22 +419,8 @@ def main():
                                 [r for r in fixed_in if r["label"] == f"fixed_gamma={g}"], 10))
         md += [group_row("walked in the walk, then the learner", learner_in, 10), ""]
     if "obstacle" in only:
-        rows = obstacle(a.out, seeds, a.orchestrator, a.workers)
-        md += ["## Experiment 2: obstacle", "",
-               "| seed | reflexes | crossed (s after drop) | furthest x (m) | fell | stage reached | approach s | "
-               "climb: max abs pitch | climb: pitch mean | climb: max abs yaw |", "|---|---|---|---|---|---|---|---|---|---|"]
-        for s, reflex, d, sm in rows:
-            ob = sm.get("obstacle") or {}
-            st = {x["name"]: x for x in ob.get("stages", [])}
-            last = ob.get("stages", [{}])[-1] if ob.get("stages") else {}
-            ap_ = st.get("approach", {})
-            cl = st.get("climb", {})
-            md.append(f"| {s} | {'on' if reflex == 'true' else 'off'} | "
-                      f"{f(ob.get('cross_after_drop_s'), '{:.1f}') if ob.get('crossed') else 'no'} | "
-                      f"{f(ob.get('x_max'))} | {'yes (' + f(sm['stability'].get('fall_time_s'), '{:.1f}') + ' s)' if ob.get('fell') else 'no'} | "
-                      f"{last.get('name', '-')}{'' if last.get('reached', True) else ' (unfinished)'} | "
-                      f"{f((ap_.get('end_s') or 0) - (ap_.get('start_s') or 0), '{:.1f}') if ap_ else '-'} | "
-                      f"{f(cl.get('pitch_max_abs'))} | {f(cl.get('pitch_mean'))} | {f(cl.get('yaw_max_abs'))} |")
+        rows = obstacle(a.out, "obstacle", seeds, a.orchestrator, a.workers)
+        md += ["## Experiment 2: obstacle", ""] + stage_table(rows)
         pair = [d for s, r, d, _ in rows if s == seeds[0]]
         subprocess.run([PY, os.path.join(REPO, "tools", "report.py"), *pair, "--out", os.path.join(a.out, "obstacle")],
                        check=True, stdout=subprocess.DEVNULL)
@@ -297,6 +429,8 @@ def main():
         md += variants(a.out, seeds, a.orchestrator, a.workers)
     if "tegotae" in only:
         md += tegotae(a.out, seeds, a.orchestrator, a.workers)
+    if "steps" in only:
+        md += step_study(a.out, seeds[:6], a.orchestrator, a.workers)
     path = os.path.join(a.out, "experiments.md")
     with open(path, "w") as fh:
         fh.write("\n".join(md) + "\n")
