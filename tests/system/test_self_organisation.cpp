@@ -89,6 +89,31 @@ TEST(SelfOrganisation, OwakisRuleOrganisesThePapersWalkFromInPhaseOverSixSeeds) 
   EXPECT_GE(walked, 5);
 }
 
+// The steadier settings of Owaki's rule (scenarios/flat_tegotae_steady.yaml, docs/experiments.md "How firm the walk
+// is"), searched to hold at both physics steps: measured on seeds 1-10, 10 of 10 converged at 1.39 ms and 9 of 10
+// at 0.69 ms, each hind leg about 0.37 cycle after its fore leg; seeds 1-6 walk the paper's walk at both steps.
+// Asserted at both steps over six seeds with one to spare: a change that makes the walk hang on the step fails here.
+TEST(SelfOrganisation, TheSteadierSettingsOrganiseThePapersWalkAtBothPhysicsSteps) {
+  for (const int substeps : {12, 24}) {
+    int walked = 0;
+    for (int seed = 1; seed <= 6; ++seed) {
+      const std::string dir = fresh_dir("steady_" + std::to_string(substeps) + "_" + std::to_string(seed));
+      auto argv = orchestrator_run("inprocess", dir, test_domain(),
+                                   {"seed=" + std::to_string(seed), "plant.noise.seed=" + std::to_string(seed),
+                                    "plant.substeps=" + std::to_string(substeps)});
+      argv.at(2) = kSrc + "/scenarios/flat_tegotae_steady.yaml";
+      std::string log;
+      ASSERT_EQ(run(argv, &log), 0) << log;
+      const Json s = Json::parse(slurp(dir + "/summary.json"));
+      EXPECT_FALSE(s.at("stability").at("fell").as_bool()) << "substeps " << substeps << ", seed " << seed;
+      const Json& c = s.at("gait").at("checks");
+      walked += c.at("stable").as_bool() && c.at("lf_rf_alternate").as_bool() && c.at("lh_rh_alternate").as_bool() &&
+                c.at("rh_follows_rf").as_bool() && c.at("lh_follows_lf").as_bool();
+    }
+    EXPECT_GE(walked, 5) << "substeps " << substeps;
+  }
+}
+
 TEST(SelfOrganisation, TheMainJobOverDdsIsTheInProcessRunOfItsSeed) {
   const std::string dds = fresh_dir("main_job_dds"), inp = fresh_dir("main_job_inproc");
   std::string log;
