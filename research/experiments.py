@@ -315,6 +315,7 @@ def step_study(out, seeds, orch, workers):
     walk = sweep(out, "steps", seeds, orch, workers)
     imposed = sweep(out, "steps_imposed", seeds[:3], orch, workers)
     pieces = lambda r: max(num(r.get(f"gait.stance_pieces_per_stride.{L}")) or 0 for L in LEGS)  # noqa: E731
+    mean = lambda v: sum(v) / len(v) if v else None  # noqa: E731
     md = ["## The physics step (sweeps/experiments_steps.yaml, experiments_steps_imposed.yaml)", "",
           "| substeps (step ms) | Owaki's walk: converged / fell | its 5 s windows' largest phase std, median "
           "(90th percentile), from 15 s after the drop | its stance pieces per stride (largest leg, mean) | "
@@ -330,7 +331,6 @@ def step_study(out, seeds, orch, workers):
         imp = [r for r in imposed if r["label"] == f"substeps={n}"]
         ipc = [pieces(r) for r in imp]
         isp = [num(r["speed"]) for r in imp if num(r["speed"]) is not None]
-        mean = lambda v: sum(v) / len(v) if v else None  # noqa: E731
         figs["median"].append(med)
         figs["p90"].append(p90)
         figs["pieces"].append(mean(pc))

@@ -61,6 +61,14 @@ TEST(SelfOrganisation, FlatExperimentOverSixSeedsDropsWithoutFallingEveryLegStep
   EXPECT_GE(median, 0.03);
 }
 
+// The paper's walk in a run's summary.json: a stable final window, left and right in anti-phase in both pairs, and
+// each hind leg 0.15-0.5 cycle after its fore leg (gait.checks, docs/analysis.md).
+bool walks_the_papers_walk(const Json& summary) {
+  const Json& c = summary.at("gait").at("checks");
+  return c.at("stable").as_bool() && c.at("lf_rf_alternate").as_bool() && c.at("lh_rh_alternate").as_bool() &&
+         c.at("rh_follows_rf").as_bool() && c.at("lh_follows_lf").as_bool();
+}
+
 // Owaki's Tegotae rule in place of Eq. 1 (scenarios/flat_tegotae.yaml, docs/experiments.md): from the same in-phase
 // start each leg's own load organises the legs into the paper's walk. Measured on seeds 1-10: 9 of 10 converged
 // within the 20 s, each hind leg 0.41-0.45 cycle after its fore leg and left and right 0.46-0.52 apart, none fell;
@@ -77,10 +85,7 @@ TEST(SelfOrganisation, OwakisRuleOrganisesThePapersWalkFromInPhaseOverSixSeeds) 
     ASSERT_EQ(run(argv, &log), 0) << log;
     const Json s = Json::parse(slurp(dir + "/summary.json"));
     EXPECT_FALSE(s.at("stability").at("fell").as_bool()) << "seed " << seed;
-    const Json& c = s.at("gait").at("checks");
-    const bool walk = c.at("stable").as_bool() && c.at("lf_rf_alternate").as_bool() &&
-                      c.at("lh_rh_alternate").as_bool() && c.at("rh_follows_rf").as_bool() &&
-                      c.at("lh_follows_lf").as_bool();
+    const bool walk = walks_the_papers_walk(s);
     const Json& p = s.at("gait").at("phase_differences");
     std::cout << "seed " << seed << ": " << (walk ? "the paper's walk" : "not the paper's walk") << ", RH after RF "
               << p.at("RH_after_RF").as_number() << ", LF-RF " << p.at("LF_RF").as_number() << "\n";
@@ -106,9 +111,7 @@ TEST(SelfOrganisation, TheSteadierSettingsOrganiseThePapersWalkAtBothPhysicsStep
       ASSERT_EQ(run(argv, &log), 0) << log;
       const Json s = Json::parse(slurp(dir + "/summary.json"));
       EXPECT_FALSE(s.at("stability").at("fell").as_bool()) << "substeps " << substeps << ", seed " << seed;
-      const Json& c = s.at("gait").at("checks");
-      walked += c.at("stable").as_bool() && c.at("lf_rf_alternate").as_bool() && c.at("lh_rh_alternate").as_bool() &&
-                c.at("rh_follows_rf").as_bool() && c.at("lh_follows_lf").as_bool();
+      walked += walks_the_papers_walk(s);
     }
     EXPECT_GE(walked, 5) << "substeps " << substeps;
   }
