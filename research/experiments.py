@@ -289,8 +289,10 @@ def tegotae(out, seeds, orch, workers):
            group_row("random CPG phases (20 s after the drop)", pick(steady, "random"), 20),
            group_row("fixed sigma 3.0, in phase", pick(steady, "fixed"), 10),
            group_row("in phase, 40 s after the drop", pick(steady, "long"), 10),
-           group_row("in phase, 40 s after the drop, step halved", pick(steady, "long_substeps=24"), 10), "",
-           "#### Per seed: in phase, step 1.39 ms", ""] + per_seed_table(pick(steady, "substeps=12"))
+           group_row("in phase, 40 s after the drop, step halved", pick(steady, "long_substeps=24"), 10)]
+    for v in ("0.04", "0.08", "0.12", "0.14", "0.16", "0.18", "0.20"):
+        md.append(group_row(f"MI {v}", pick(steady, f"MI={v}"), 10))
+    md += ["", "#### Per seed: in phase, step 1.39 ms", ""] + per_seed_table(pick(steady, "substeps=12"))
     md += ["", "### Per seed: in phase, both steps", ""] + per_seed_table(
         [r for r in flat if r["label"].startswith("substeps=")], "step") + [""]
     md += ["### Per seed: random CPG phases", ""] + per_seed_table(pick(flat, "random")) + [""]
