@@ -266,32 +266,36 @@ def variants(out, seeds, orch, workers):
     return md + [""]
 
 
+# Owaki's rule's arms (the cases of sweeps/experiments_tegotae*.yaml): table label, case, convergence limit (s).
+TEGOTAE_ARMS = (("in phase, step 1.39 ms (substeps 12)", "substeps=12", 10),
+                ("in phase, step halved (substeps 24)", "substeps=24", 10),
+                ("fixed sigma 3.0, in phase", "fixed", 10),
+                ("random CPG phases (20 s after the drop)", "random", 20),
+                ("fixed sigma 3.0, random CPG phases", "fixed_random", 20),
+                ("in phase, 40 s after the drop", "long", 10),
+                ("in phase, 40 s after the drop, step halved", "long_substeps=24", 10))
+
+
+def arm_rows(rows):
+    """The group rows of every arm of TEGOTAE_ARMS that the sweep ran, then one per MI case, by MI."""
+    labels = {r["label"] for r in rows}
+    out = [group_row(title, [r for r in rows if r["label"] == case], within)
+           for title, case, within in TEGOTAE_ARMS if case in labels]
+    for case in sorted((c for c in labels if c.startswith("MI=")), key=lambda c: float(c[3:])):
+        out.append(group_row(f"MI {case[3:]}", [r for r in rows if r["label"] == case], 10))
+    return out
+
+
 def tegotae(out, seeds, orch, workers):
     """Experiment 1's arms and Experiment 2 with Owaki's rule (scenarios/flat_tegotae.yaml)."""
     flat = sweep(out, "tegotae", seeds, orch, workers)
     box = obstacle(out, "tegotae_obstacle", seeds, orch, workers)
     pick = lambda rows, label: [r for r in rows if r["label"] == label]  # noqa: E731
-    md = ["## Owaki's rule (scenarios/flat_tegotae.yaml)", "", GROUP_HEAD[0].format(w=10), GROUP_HEAD[1],
-          group_row("in phase, step 1.39 ms (substeps 12)", pick(flat, "substeps=12"), 10),
-          group_row("in phase, step halved (substeps 24)", pick(flat, "substeps=24"), 10),
-          group_row("fixed sigma 3.0, in phase", pick(flat, "fixed"), 10),
-          group_row("random CPG phases (20 s after the drop)", pick(flat, "random"), 20),
-          group_row("fixed sigma 3.0, random CPG phases", pick(flat, "fixed_random"), 20),
-          group_row("in phase, 40 s after the drop", pick(flat, "long"), 10),
-          group_row("in phase, 40 s after the drop, step halved", pick(flat, "long_substeps=24"), 10)]
-    for v in ("0.04", "0.06", "0.08", "0.10", "0.12", "0.14", "0.16", "0.18", "0.20"):
-        md.append(group_row(f"MI {v}", pick(flat, f"MI={v}"), 10))
     steady = sweep(out, "tegotae_steady", seeds, orch, workers)
+    md = ["## Owaki's rule (scenarios/flat_tegotae.yaml)", "", GROUP_HEAD[0].format(w=10), GROUP_HEAD[1]]
+    md += arm_rows(flat)
     md += ["", "### The steadier settings (scenarios/flat_tegotae_steady.yaml)", "", GROUP_HEAD[0].format(w=10),
-           GROUP_HEAD[1],
-           group_row("in phase, step 1.39 ms (substeps 12)", pick(steady, "substeps=12"), 10),
-           group_row("in phase, step halved (substeps 24)", pick(steady, "substeps=24"), 10),
-           group_row("random CPG phases (20 s after the drop)", pick(steady, "random"), 20),
-           group_row("fixed sigma 3.0, in phase", pick(steady, "fixed"), 10),
-           group_row("in phase, 40 s after the drop", pick(steady, "long"), 10),
-           group_row("in phase, 40 s after the drop, step halved", pick(steady, "long_substeps=24"), 10)]
-    for v in ("0.04", "0.08", "0.12", "0.14", "0.16", "0.18", "0.20"):
-        md.append(group_row(f"MI {v}", pick(steady, f"MI={v}"), 10))
+           GROUP_HEAD[1]] + arm_rows(steady)
     md += ["", "#### Per seed: in phase, step 1.39 ms", ""] + per_seed_table(pick(steady, "substeps=12"))
     md += ["", "### Per seed: in phase, both steps", ""] + per_seed_table(
         [r for r in flat if r["label"].startswith("substeps=")], "step") + [""]
