@@ -23,8 +23,9 @@ The feedback variants (--only variants; sweeps/experiments_variants.yaml and exp
 controller.feedback paper, lab_code, phase_reset and tegotae, each from the in-phase start and from random CPG
 phases, and over the 92 mm box with the reflexes.
 Owaki's rule (--only tegotae; sweeps/experiments_tegotae.yaml, experiments_tegotae_steady.yaml and
-experiments_tegotae_obstacle.yaml, scenarios/flat_tegotae.yaml and flat_tegotae_steady.yaml): Experiment 1's arms (both steps, a fixed sigma, random CPG phases, 40 s after the drop,
-MI 0.04-0.20) and the 92 mm box with and without the reflexes, stage by stage; OUT_DIR/tegotae_window_std.png.
+experiments_tegotae_obstacle.yaml, scenarios/flat_tegotae.yaml and flat_tegotae_steady.yaml): Experiment 1's arms
+(both steps, a fixed sigma, random CPG phases, 40 s after the drop, MI 0.04-0.20) and the 92 mm box with and without
+the reflexes, stage by stage; OUT_DIR/tegotae_window_std.png.
 The physics step (--only steps; sweeps/experiments_steps.yaml and experiments_steps_imposed.yaml): Owaki's walk (the
 first 6 seeds) and the imposed open-loop walk (the first 3) at 12, 24, 48 and 96 substeps; OUT_DIR/steps.png.
 Writes OUT_DIR/experiments.md (the tables) and the sweeps' folders (a second call reuses their completed runs, so it
@@ -194,10 +195,12 @@ def stage_table(rows):
     return md
 
 
-def window_stds(run_dir, drop, window=5.0, min_samples=3):
-    """Per RF stride of gait_phases.csv after drop + window: (time after the drop, the largest circular std of RH,
-    LF and LH over the window ending there), as the analysis's stable window (docs/analysis.md); None where a leg
-    has fewer than min_samples phases in it."""
+def window_stds(run_dir, window=5.0, min_samples=3):
+    """Per RF stride of gait_phases.csv after the drop + window: (time after the drop, the largest circular std of
+    RH, LF and LH over the window ending there), as the analysis's stable window (docs/analysis.md); None where a
+    leg has fewer than min_samples phases in it. The drop is the run's hold_until (its scenario.yaml)."""
+    with open(os.path.join(run_dir, "scenario.yaml")) as fh:
+        drop = float(yaml.safe_load(fh)["hold_until"])
     with open(os.path.join(run_dir, "gait_phases.csv"), newline="") as fh:
         rows = [(float(r["t_rf_onset"]), {L: num(r[L]) for L in ("RH", "LF", "LH")}) for r in csv.DictReader(fh)]
     out = []
@@ -218,7 +221,7 @@ def window_stds(run_dir, drop, window=5.0, min_samples=3):
     return out
 
 
-def window_std_figure(groups, path, drop=4.0):
+def window_std_figure(groups, path):
     """One panel per group (label: rows with run_dir): each seed's window_stds against time, the 0.05 limit."""
     import matplotlib
     matplotlib.use("Agg")
@@ -228,7 +231,7 @@ def window_std_figure(groups, path, drop=4.0):
     fig, axes = plt.subplots(rows_n, cols, figsize=(6 * cols, 3.4 * rows_n), sharex=True, sharey=True, squeeze=False)
     for ax, (label, rows) in zip(axes.flat, groups.items()):
         for r in rows:
-            pts = [(t, v) for t, v in window_stds(r["run_dir"], drop) if v is not None]
+            pts = [(t, v) for t, v in window_stds(r["run_dir"]) if v is not None]
             if pts:
                 ax.plot(*zip(*pts), lw=0.8, alpha=0.7)
         ax.axhline(0.05, color="k", ls="--", lw=1)
@@ -331,7 +334,7 @@ def step_study(out, seeds, orch, workers):
     for n in STEPS:
         rows = [r for r in walk if r["label"] == f"substeps={n}"]
         up = [r for r in rows if not yes(r["fell"])]
-        stds = sorted(v for r in up for t, v in window_stds(r["run_dir"], 4.0) if t > 15 and v is not None)
+        stds = sorted(v for r in up for t, v in window_stds(r["run_dir"]) if t > 15 and v is not None)
         med, p90 = (stds[len(stds) // 2], stds[int(0.9 * len(stds))]) if stds else (None, None)
         pc = [pieces(r) for r in up]
         imp = [r for r in imposed if r["label"] == f"substeps={n}"]
