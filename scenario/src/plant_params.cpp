@@ -17,6 +17,8 @@ const ParamTable<PlantParams>& plant_param_table() {
           {"servo.hip2.kd", &P::hip2_kd, 5, 0, 100, "N m s/rad", "hip2 servo damping"},
           {"servo.knee.kp", &P::knee_kp, 800, 0, 5000, "N m/rad", "knee servo stiffness"},
           {"servo.knee.kd", &P::knee_kd, 5, 0, 100, "N m s/rad", "knee servo damping"},
+          {"servo.implicit_damping", &P::implicit_damping, 0, 0, 1, "bool",
+           "integrate the servos' damping implicitly: stable at any kd, and kd no longer inflated by a coarse step"},
           {"servo.rotor.hip1", &P::rotor_hip1, 0.004, 0, 0.1, "kg m^2", "hip1 reflected rotor inertia"},
           {"servo.rotor.hip2", &P::rotor_hip2, 0.004, 0, 0.1, "kg m^2", "hip2 reflected rotor inertia"},
           {"servo.rotor.knee", &P::rotor_knee, 0.009, 0, 0.1, "kg m^2", "knee reflected rotor inertia"},

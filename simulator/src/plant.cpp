@@ -6,6 +6,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
 #include "simulator/contact.hpp"
 #include "simulator/robot_model.hpp"
 #include "simulator/simbody_builder.hpp"
@@ -158,9 +161,16 @@ struct Plant::Impl {
   PlantForce* force = nullptr;  // owned by the force subsystem
   State state;
   int root_q = 0;  // first q of the floating base (quaternion w x y z, then position)
+  int u0 = 0;      // first u of the matter subsystem (the mass matrix's row 0)
+  int root_u = 0;  // first of the floating base's six u
   std::array<int, kLegs> spring_q{};
   std::array<bool, kLegs> has_spring{};
   Vector qdot, u_new;  // scratch, sized once
+  Matrix mass;         // scratch for the implicit servo damping, sized once
+  Eigen::MatrixXd A;
+  Eigen::VectorXd b;
+  std::vector<int> free_u;  // rows of the mass matrix that move (all but the base's while held)
+  std::vector<double> damp; // per row: h kd of an unsaturated servo, else 0
   std::mt19937_64 rng;
   std::array<double, kLegs> grf_noise{};
   double roll_noise = 0, pitch_noise = 0;
@@ -178,6 +188,49 @@ struct Plant::Impl {
   //   u(n+1) = u(n) + h udot(q(n), u(n));   q(n+1) = q(n) + h N(q(n)) u(n+1);  quaternion renormalised.
   // The same scheme as Simbody's SemiExplicitEulerIntegrator, without its per-step bookkeeping; the locked base
   // (held phase) has udot = 0 and u = 0, so it stays put.
+  // The servos' damping taken implicitly, as MuJoCo's Euler integrator takes joint damping: the damper acts with
+  // the new velocities, M (u(n+1) - u(n)) = h (f(n) + D u(n) - D u(n+1)), so (M + h D) du = h M udot(n), D the
+  // kd of each servo whose torque is not saturated (a clipped torque has no velocity term). Unconditionally stable
+  // in kd, and the light modes' damping is kd's at any step (the explicit step inflates it by about 1.6 at 1.39 ms on
+  // a thigh's 0.011 kg m^2, docs/plant.md). The servo torques of the step are corrected to those of the new velocities.
+  void implicit_servo_damping() {
+    const Vector& u = state.getU();
+    const Vector& qv = state.getQ();
+    std::fill(damp.begin(), damp.end(), 0.0);
+    bool any = false;
+    for (const Servo& s : force->servos) {
+      if (!s.enabled || s.kd <= 0) continue;
+      const double raw = s.kp * (s.set - qv[s.q]) - s.kd * u[s.u];
+      if (s.effort > 0 && std::abs(raw) >= s.effort) continue;
+      if (s.vmax > 0 && std::abs(u[s.u]) >= s.vmax && raw * u[s.u] > 0) continue;
+      damp[static_cast<std::size_t>(s.u - u0)] = h * s.kd;
+      any = true;
+    }
+    if (!any) return;
+    free_u.clear();
+    for (int i = 0; i < mass.nrow(); ++i)
+      if (!(held && i >= root_u - u0 && i < root_u - u0 + 6)) free_u.push_back(i);
+    model->matter.calcM(state, mass);
+    const int n = static_cast<int>(free_u.size());
+    for (int r = 0; r < n; ++r) {
+      double acc = 0;
+      for (int c = 0; c < n; ++c) {
+        const double m_rc = mass(free_u[r], free_u[c]);
+        A(r, c) = m_rc;
+        acc += m_rc * (u_new[u0 + free_u[c]] - u[u0 + free_u[c]]);
+      }
+      A(r, r) += damp[static_cast<std::size_t>(free_u[r])];
+      b(r) = acc;
+    }
+    const Eigen::VectorXd du = A.topLeftCorner(n, n).ldlt().solve(b.head(n));
+    for (int r = 0; r < n; ++r) u_new[u0 + free_u[r]] = u[u0 + free_u[r]] + du(r);
+    for (std::size_t k = 0; k < force->servos.size(); ++k) {
+      const Servo& s = force->servos[k];
+      const double d = damp[static_cast<std::size_t>(s.u - u0)];
+      if (d > 0) force->servo_tau[k] -= s.kd * (u_new[s.u] - u[s.u]);
+    }
+  }
+
   void physics_step(double t_next) {
     MultibodySystem& sys = model->system;
     sys.realize(state, Stage::Acceleration);
@@ -186,6 +239,7 @@ struct Plant::Impl {
       const Vector& u = state.getU();
       for (int i = 0; i < u.size(); ++i) u_new[i] = u[i] + h * ud[i];
     }
+    if (p.implicit_damping) implicit_servo_damping();
     {
       Vector& u = state.updU();  // element copies: no temporaries, no allocation
       for (int i = 0; i < u.size(); ++i) u[i] = u_new[i];
@@ -228,10 +282,11 @@ Plant::Plant(const std::string& urdf_path, const PlantParams& params, const Terr
   // (a thigh swinging between hip2 and knee, about 0.01 kg m^2 with the rotor); measured here, kd 5 was stable
   // at h = 1.39 ms (kd*h = 0.0069) and went unstable at 1.67 ms (0.0083). Refuse what is known to blow up.
   const double kd_max = std::max({params.hip1_kd, params.hip2_kd, params.knee_kd});
-  if (kd_max * m.h > 0.008)
+  if (!params.implicit_damping && kd_max * m.h > 0.008)
     throw std::invalid_argument("plant: servo kd " + format_number(kd_max) + " N m s/rad with a physics step of " +
                                 format_number(m.h) + " s gives kd*h = " + format_number(kd_max * m.h) +
-                                " > 0.008: the integrator goes unstable; raise plant.substeps or lower kd");
+                                " > 0.008: the integrator goes unstable; raise plant.substeps, lower kd or set "
+                                "plant.servo.implicit_damping");
 
   const RobotDesc robot = load_urdf(urdf_path);
   BuildOptions opt;
@@ -261,6 +316,8 @@ Plant::Plant(const std::string& urdf_path, const PlantParams& params, const Terr
   auto qi = [&](MobilizedBodyIndex b) { return q0 + sm.matter.getMobilizedBody(b).getFirstQIndex(m.state); };
   auto ui = [&](MobilizedBodyIndex b) { return u0 + sm.matter.getMobilizedBody(b).getFirstUIndex(m.state); };
   m.root_q = qi(sm.root);
+  m.u0 = u0;
+  m.root_u = ui(sm.root);
 
   const double kp[3] = {params.hip1_kp, params.hip2_kp, params.knee_kp};
   const double kd[3] = {params.hip1_kd, params.hip2_kd, params.knee_kd};
@@ -347,6 +404,14 @@ Plant::Plant(const std::string& urdf_path, const PlantParams& params, const Terr
   }
   sm.system.realize(m.state, Stage::Velocity);
   m.u_new.resize(m.state.getNU());
+  {
+    const int nu = sm.matter.getNumMobilities();
+    m.mass.resize(nu, nu);
+    m.A.resize(nu, nu);
+    m.b.resize(nu);
+    m.damp.assign(static_cast<std::size_t>(nu), 0.0);
+    m.free_u.reserve(static_cast<std::size_t>(nu));
+  }
   m.qdot.resize(m.state.getNQ());
   m.rng.seed(static_cast<std::uint64_t>(params.noise_seed));
   m.draw_noise();

@@ -540,6 +540,61 @@ TEST(Plant, HalvingTheStepKeepsTheStandingFigures) {
   EXPECT_NEAR(front_b, front_a, 0.05 * front_a);
 }
 
+// plant.servo.implicit_damping takes the servos' kd with the new velocities ((M + h D) du = h M udot): a kd far
+// beyond the explicit step's limit is stable, the held trunk stays put, and at a fine step both schemes follow the
+// same motion (they converge to one solution; they differ only by the coarse step's error).
+TEST(Plant, ImplicitServoDampingIsStableBeyondTheExplicitLimitAndConvergesWithTheExplicitStep) {
+  PlantParams p = defaults();
+  p.implicit_damping = true;
+  p.hip2_kd = p.knee_kd = 50;  // kd h = 0.069 at 1.39 ms: the explicit step refuses it (RefusesBadSetup)
+  Plant stiff(kRobot, p, flat(), 60, 0.5);
+  const double mg = stiff.total_mass() * p.gravity;
+  const PlantSensors held = stiff.sensors();
+  std::array<LegSetPoint, kLegs> wiggle = pose(p);
+  PlantSensors s{};
+  for (int k = 0; k < 4 * 60; ++k) {
+    for (auto& l : wiggle) l.q[1] = p.initial_hip2 + (k < 30 ? 0.3 * std::sin(k * 0.3) : 0.0);
+    s = stiff.step(wiggle);
+    ASSERT_TRUE(all_finite(s)) << "t " << s.t;
+    if (s.held) {
+      EXPECT_EQ(s.body.x, held.body.x);  // the locked trunk is not moved by the implicit solve
+      EXPECT_EQ(s.body.z, held.body.z);
+    }
+  }
+  EXPECT_NEAR(total_grf(s), mg, 0.02 * mg);  // landed and stands
+  EXPECT_NEAR(s.body.vz, 0, 0.01);
+
+  // Legs swung in the air (trunk held) with a kd the explicit step takes only at 48 substeps and finer: the two
+  // schemes' knee angles differ by the step's error, which halves with the step (first order), so they converge
+  // to the same motion. (A wrong implicit term, twice the damping say, leaves a gap that does not shrink.)
+  auto swing = [&](bool implicit, int substeps) {
+    PlantParams q = defaults();
+    q.implicit_damping = implicit;
+    q.substeps = substeps;
+    q.hip2_kd = q.knee_kd = 20;
+    Plant plant(kRobot, q, flat(), 60, 100);
+    std::vector<double> knee;
+    std::array<LegSetPoint, kLegs> sp = pose(q);
+    for (int k = 0; k < 60; ++k) {
+      for (auto& l : sp) {
+        l.q[1] = q.initial_hip2 + 0.4 * std::sin(k * 0.25);
+        l.q[2] = q.initial_knee + 0.4 * std::cos(k * 0.25);
+      }
+      knee.push_back(plant.step(sp).legs[0].q[2]);
+    }
+    return knee;
+  };
+  auto largest_gap = [](const std::vector<double>& a, const std::vector<double>& b) {
+    double d = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+    return d;
+  };
+  const double at48 = largest_gap(swing(true, 48), swing(false, 48));
+  const double at96 = largest_gap(swing(true, 96), swing(false, 96));
+  EXPECT_LT(at96, 0.65 * at48);
+  EXPECT_LT(at96, 0.002);  // rad
+}
+
 TEST(Plant, RefusesBadSetup) {
   PlantParams p = defaults();
   EXPECT_THROW(Plant("/nonexistent.urdf", p, flat(), 60, 0), UrdfError);

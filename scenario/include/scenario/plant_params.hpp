@@ -11,6 +11,7 @@ struct PlantParams {
   double gravity;                   // m/s^2
   // Per-joint PD servo: tau = clamp(kp (q_set - q) - kd qd, +-effort) (N m/rad, N m s/rad); docs/plant.md.
   double hip1_kp, hip1_kd, hip2_kp, hip2_kd, knee_kp, knee_kd;
+  bool implicit_damping;           // the servos' kd integrated implicitly ((M + h D) du = h M udot), else explicitly
   double rotor_hip1, rotor_hip2, rotor_knee;  // reflected rotor inertia, kg m^2
   double stop_stiffness, stop_damping;        // joint end stops: N m/rad, N m s/rad
   double stop_linear_stiffness;               // prismatic (foot spring) end stops, N/m
