@@ -3,7 +3,7 @@
 
 Usage (Debian's /usr/bin/python3; the build's orchestrator, analyze_run and tools/report.py):
   research/experiments.py OUT_DIR [--seeds 1-10] [--orchestrator build/bin/orchestrator] [--workers N]
-                       [--only flat,attractor,obstacle,variants,tegotae,steps]
+                       [--only flat,attractor,obstacle,variants,tegotae,steps,split,contact]
 
 Each part is a sweep file of sweeps/ run by `orchestrator sweep` (docs/sweeps.md) with the seeds asked for (a seed N
 sets seed=N and plant.noise.seed=N), into OUT_DIR/<part>/ (the sweep file used: OUT_DIR/<part>.yaml); the tables are
@@ -28,6 +28,12 @@ experiments_tegotae_obstacle.yaml, scenarios/flat_tegotae.yaml and flat_tegotae_
 the reflexes, stage by stage; OUT_DIR/tegotae_window_std.png.
 The physics step (--only steps; sweeps/experiments_steps.yaml and experiments_steps_imposed.yaml): Owaki's walk (the
 first 6 seeds) and the imposed open-loop walk (the first 3) at 12, 24, 48 and 96 substeps; OUT_DIR/steps.png.
+What sets the time to settle from in phase (--only split; sweeps/experiments_split.yaml): flat_tegotae_steady.yaml
+with one change per case (reflex gains, the learner's slow rate, sensor noise, the moment of the drop), the analysis's
+convergence and when the left and right CPGs part.
+Which part of the plant depends on the step (--only contact; sweeps/experiments_contact.yaml): the imposed walk (the
+first 4 seeds) at 12, 48 and 96 substeps with the servo damping integrated implicitly, the contact's normal damping,
+its tangential damping or its friction changed: the breaks of each stance (at the touchdown, later).
 Writes OUT_DIR/experiments.md (the tables) and the sweeps' folders (a second call reuses their completed runs, so it
 only redraws). Takes a few minutes (a 20 s run takes about 1 s).
 """
@@ -375,13 +381,111 @@ def step_study(out, seeds, orch, workers):
     return md + ["", f"`{os.path.join(out, 'steps.png')}`: the same against the step.", ""]
 
 
+def telemetry_columns(run_dir, names):
+    """The run's telemetry.csv as {column: [float]} for these columns, and the drop time (its scenario.yaml)."""
+    with open(os.path.join(run_dir, "scenario.yaml")) as fh:
+        drop = float(yaml.safe_load(fh)["hold_until"])
+    cols = {n: [] for n in names}
+    with open(os.path.join(run_dir, "telemetry.csv"), newline="") as fh:
+        for r in csv.DictReader(fh):
+            for n in names:
+                cols[n].append(float(r[n]))
+    return cols, drop
+
+
+def left_right_split(run_dir, threshold=0.1):
+    """Seconds after the drop at which a left CPG first parts from its right one by more than `threshold` cycle
+    (LF from RF or LH from RH, their phases atan2(o2, o1) from telemetry), None if they never do."""
+    names = ["t"] + [f"{L}_{o}" for L in LEGS for o in ("o1", "o2")]
+    c, drop = telemetry_columns(run_dir, names)
+    for i, t in enumerate(c["t"]):
+        if t <= drop:
+            continue
+        for a, b in (("LF", "RF"), ("LH", "RH")):
+            d = math.atan2(c[f"{a}_o2"][i], c[f"{a}_o1"][i]) - math.atan2(c[f"{b}_o2"][i], c[f"{b}_o1"][i])
+            if abs(math.atan2(math.sin(d), math.cos(d))) / (2 * math.pi) > threshold:
+                return t - drop
+    return None
+
+
+def split_study(out, seeds, orch, workers):
+    """What sets the time to settle from in phase (sweeps/experiments_split.yaml): per case, the analysis's
+    convergence and the time the left and right CPGs part."""
+    rows = sweep(out, "split", seeds, orch, workers)
+    md = ["## The time to settle from in phase (sweeps/experiments_split.yaml, scenarios/flat_tegotae_steady.yaml)",
+          "", "| change | settled | within 10 s | fell | median t_conv (s) | left and right part after (s): median "
+          "(range) |", "|---|---|---|---|---|---|"]
+    for case in dict.fromkeys(r["label"] for r in rows):
+        rs = [r for r in rows if r["label"] == case]
+        t = sorted(num(r["t_conv"]) for r in rs if yes(r["conv"]) and num(r["t_conv"]) is not None)
+        split = sorted(x for x in (left_right_split(r["run_dir"]) for r in rs) if x is not None)
+        part = (f"{split[len(split) // 2]:.1f} ({split[0]:.1f}-{split[-1]:.1f})" if split else "-") + \
+            (f", {len(rs) - len(split)} never" if len(split) < len(rs) else "")
+        md.append(f"| {case} | {len(t)}/{len(rs)} | {sum(x <= 10 for x in t)}/{len(rs)} | "
+                  f"{sum(yes(r['fell']) for r in rs)}/{len(rs)} | {f(t[len(t) // 2], '{:.1f}') if t else '-'} | "
+                  f"{part} |")
+    return md + [""]
+
+
+def contact_breaks(run_dir, after=10.0, gap=0.12, early=0.1):
+    """Each foot's stances from `after` s past the drop (telemetry L_contact; contact pieces closer than `gap` s are
+    one stance) and their breaks: (stances, breaks within `early` s of the stance's first touch, later breaks)."""
+    c, drop = telemetry_columns(run_dir, ["t"] + [f"{L}_contact" for L in LEGS])
+    stances = touch = late = 0
+    for L in LEGS:
+        pieces, start = [], None  # (first, last) time of each contact piece
+        for t, on in zip(c["t"], c[f"{L}_contact"]):
+            if t < drop + after:
+                continue
+            if on > 0.5:
+                start = t if start is None else start
+                last = t
+            elif start is not None:
+                pieces.append((start, last))
+                start = None
+        begin = None
+        for i, (a, b) in enumerate(pieces):
+            begin = a if begin is None else begin
+            if i + 1 < len(pieces) and pieces[i + 1][0] - b <= gap:
+                if b - begin < early:
+                    touch += 1
+                else:
+                    late += 1
+                continue
+            stances += 1
+            begin = None
+    return stances, touch, late
+
+
+def contact_study(out, seeds, orch, workers):
+    """The imposed walk at 12-96 substeps with one part of the contact or servo model changed
+    (sweeps/experiments_contact.yaml): the breaks of its stances, its stance pieces, phase spread and speed."""
+    rows = sweep(out, "contact", seeds, orch, workers)
+    pieces = lambda r: max(num(r.get(f"gait.stance_pieces_per_stride.{L}")) or 0 for L in LEGS)  # noqa: E731
+    spread = lambda r: max(num(r[f"sd_{L}"]) or 0 for L in ("RH", "LF", "LH"))  # noqa: E731
+    mean = lambda v: sum(v) / len(v) if v else None  # noqa: E731
+    md = ["## The plant's step and the contact (sweeps/experiments_contact.yaml, scenarios/walk_imposed.yaml)", "",
+          "| change | substeps | breaks per stance: at touchdown / later | stance pieces per stride (largest leg) | "
+          "footfall phase std (largest) | speed m/s | RF stride s |", "|---|---|---|---|---|---|---|"]
+    for case in dict.fromkeys(r["label"] for r in rows):
+        change, _, n = case.rpartition(" / ")
+        rs = [r for r in rows if r["label"] == case]
+        b = [contact_breaks(r["run_dir"]) for r in rs]
+        st = sum(x[0] for x in b) or 1
+        md.append(f"| {change} | {n} | {sum(x[1] for x in b) / st:.3f} / {sum(x[2] for x in b) / st:.3f} | "
+                  f"{f(mean([pieces(r) for r in rs]))} | {f(mean([spread(r) for r in rs]), '{:.3f}')} | "
+                  f"{f(mean([num(r['speed']) for r in rs if num(r['speed']) is not None]), '{:.3f}')} | "
+                  f"{f(mean([num(r['stride_RF']) for r in rs if num(r['stride_RF']) is not None]), '{:.3f}')} |")
+    return md + [""]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("out")
     ap.add_argument("--seeds", default="1-10")
     ap.add_argument("--orchestrator", default=os.path.join(REPO, "build", "bin", "orchestrator"))
     ap.add_argument("--workers", type=int, help="local workers of each sweep (default: one per core)")
-    ap.add_argument("--only", default="flat,attractor,obstacle,variants,tegotae,steps")
+    ap.add_argument("--only", default="flat,attractor,obstacle,variants,tegotae,steps,split,contact")
     a = ap.parse_args()
     if not os.access(a.orchestrator, os.X_OK):
         sys.exit(f"experiments: no orchestrator at {a.orchestrator} (build first: bash scripts/build.sh)")
@@ -440,6 +544,10 @@ def main():
         md += tegotae(a.out, seeds, a.orchestrator, a.workers)
     if "steps" in only:
         md += step_study(a.out, seeds[:6], a.orchestrator, a.workers)
+    if "split" in only:
+        md += split_study(a.out, seeds, a.orchestrator, a.workers)
+    if "contact" in only:
+        md += contact_study(a.out, seeds[:4], a.orchestrator, a.workers)
     path = os.path.join(a.out, "experiments.md")
     with open(path, "w") as fh:
         fh.write("\n".join(md) + "\n")
