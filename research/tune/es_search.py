@@ -21,7 +21,8 @@ scenario runs the paper's mode (or a feedback variant) and a seed is scored agai
 (selforg_shortfall: the relative phases' distance to the paper's band, the phase std, the convergence time, the
 speed, duty and clearance, with a 5 mm margin; 12 for a fall); --hind-lag LO:HI sets the band of each hind leg's
 lag after its fore leg (0.15:0.5, the diagonal-sequence side of the trot; 0.35:0.65, a walk near the trot on either
-side) and --late-weight the weight of the convergence time. Each --arm (a list of KEY=VALUE, e.g. plant.substeps=24 or
+side), --late-weight the weight of the convergence time, and --pieces-weight (0 unless given) that of the worst
+leg's stance pieces per stride above 1.1. Each --arm (a list of KEY=VALUE, e.g. plant.substeps=24 or
 cpg_start=random) runs every seed again with its overrides, and the score is the mean over arms and seeds: a setting
 that only works at one physics step or from the in-phase start alone then scores as it should. Writes
 OUT_DIR/log.jsonl (one line per candidate: score, settings, per-case figures, the cases as [arm, seed]) and prints
@@ -76,18 +77,21 @@ def selforg_figures(summary):
     stds = [g["relative_phase"][leg]["std"] for leg in ("RH", "LF", "LH")]
     duty = [x if x is not None else 1.0 for x in g["duty_factor"].values()]
     clear = [x if x is not None else 0.0 for x in g["swing_clearance_m"].values()]
+    pieces = [x if x is not None else 3.0 for x in g["stance_pieces_per_stride"].values()]
     return dict(fell=False, converged=bool(g["converged"]), t_conv=g["convergence_time_s"],
                 phases=g["phase_differences"], std=None if None in stds else max(stds),
-                v=summary["motion"]["speed_last5_mps"] or 0.0, dmax=max(duty), cl=min(clear), name=g["name"])
+                v=summary["motion"]["speed_last5_mps"] or 0.0, dmax=max(duty), cl=min(clear), pc=max(pieces),
+                name=g["name"])
 
 
-def selforg_shortfall(f, speed, hind_lag=(0.15, 0.5), late_weight=1.0):
+def selforg_shortfall(f, speed, hind_lag=(0.15, 0.5), late_weight=1.0, pieces_weight=0.0):
     """How far a seed is from the paper's Experiment 1: 12 for a fall or a failed run (above any run that stands);
     otherwise the sum of the relative phases' distance to the paper's band (LF-RF and LH-RH within 0.15 of 0.5, each
     hind leg 0.15-0.5 cycle after its fore leg, or the --hind-lag band) times 4, the final window's largest phase std
     beyond 0.05, the convergence time beyond 10 s after the drop (1 if not converged) times --late-weight, the speed
-    short of --speed, duty above 0.85, and three times the lowest foot's clearance under 35 mm over 30 mm (the
-    target's 30 mm with a margin: a search scored at 30 mm settled its feet at 24-34 mm)."""
+    short of --speed, duty above 0.85, three times the lowest foot's clearance under 35 mm over 30 mm (the
+    target's 30 mm with a margin: a search scored at 30 mm settled its feet at 24-34 mm), and --pieces-weight times
+    the worst leg's stance pieces per stride above 1.1 (0 unless given: a foot that lands in two pieces)."""
     if f is None or f["fell"]:
         return 12.0
     p = f["phases"]
@@ -100,7 +104,7 @@ def selforg_shortfall(f, speed, hind_lag=(0.15, 0.5), late_weight=1.0):
     late = 1.0 if not f["converged"] else max(0.0, f["t_conv"] - 10.0) / 10.0
     slow = max(0.0, speed - max(0.0, f["v"])) / speed
     return (4 * band + stable + late_weight * late + 2 * slow + 5 * max(0.0, f["dmax"] - 0.85)
-            + 3 * max(0.0, 0.035 - f["cl"]) / 0.03)
+            + 3 * max(0.0, 0.035 - f["cl"]) / 0.03 + pieces_weight * max(0.0, f["pc"] - 1.1))
 
 
 def box_figures(summary):
@@ -182,8 +186,8 @@ class Search:
         if kind == "box":
             return box_shortfall(f)
         if kind == "selforg":
-            return selforg_shortfall(f, self.a.speed, self.a.hind_lag, self.a.late_weight)
-        return shortfall(f, self.a.speed, self.a.pieces_weight, self.a.gait)
+            return selforg_shortfall(f, self.a.speed, self.a.hind_lag, self.a.late_weight, self.a.pieces_weight or 0.0)
+        return shortfall(f, self.a.speed, 1.0 if self.a.pieces_weight is None else self.a.pieces_weight, self.a.gait)
 
     def score(self, x, pool):
         self.count += 1
@@ -212,8 +216,9 @@ def main():
                          "Experiment 1 (a run of the paper's mode or a feedback variant)")
     ap.add_argument("--box-scenario", help="the box scenario of --objective both")
     ap.add_argument("--speed", type=float, default=0.25, help="the speed target of --objective gait, m/s")
-    ap.add_argument("--pieces-weight", type=float, default=1.0,
-                    help="the weight of the stance pieces above 1 in the gait's score")
+    ap.add_argument("--pieces-weight", type=float,
+                    help="the weight of the stance pieces above 1 in the gait's score (default 1), or above 1.1 in "
+                         "the selforg score (default 0)")
     ap.add_argument("--gait", choices=GAITS,
                     help="the gait's footfalls must be this one: 10 times each relative phase's circular distance "
                          "to it beyond 0.08 cycle is added to the score")
