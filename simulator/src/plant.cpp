@@ -166,11 +166,11 @@ struct Plant::Impl {
   std::array<int, kLegs> spring_q{};
   std::array<bool, kLegs> has_spring{};
   Vector qdot, u_new;  // scratch, sized once
-  Matrix mass;         // scratch for the implicit servo damping, sized once
-  Eigen::MatrixXd A;
-  Eigen::VectorXd b;
-  std::vector<int> free_u;  // rows of the mass matrix that move (all but the base's while held)
-  std::vector<double> damp; // per row: h kd of an unsaturated servo, else 0
+  Matrix mass;               // scratch of the implicit servo damping, sized once: M,
+  Eigen::MatrixXd A;         // M + h D,
+  Eigen::VectorXd b, du;     // h M udot and the solution,
+  Eigen::LDLT<Eigen::MatrixXd> ldlt;
+  std::vector<double> damp;  // per mobility: h kd of an unsaturated servo, else 0
   std::mt19937_64 rng;
   std::array<double, kLegs> grf_noise{};
   double roll_noise = 0, pitch_noise = 0;
@@ -184,15 +184,12 @@ struct Plant::Impl {
     pitch_noise = p.attitude_noise > 0 ? p.attitude_noise * n(rng) : 0;
   }
 
-  // One physics step of fixed-step semi-explicit (symplectic) Euler:
-  //   u(n+1) = u(n) + h udot(q(n), u(n));   q(n+1) = q(n) + h N(q(n)) u(n+1);  quaternion renormalised.
-  // The same scheme as Simbody's SemiExplicitEulerIntegrator, without its per-step bookkeeping; the locked base
-  // (held phase) has udot = 0 and u = 0, so it stays put.
   // The servos' damping taken implicitly, as MuJoCo's Euler integrator takes joint damping: the damper acts with
   // the new velocities, M (u(n+1) - u(n)) = h (f(n) + D u(n) - D u(n+1)), so (M + h D) du = h M udot(n), D the
-  // kd of each servo whose torque is not saturated (a clipped torque has no velocity term). Unconditionally stable
-  // in kd, and the light modes' damping is kd's at any step (the explicit step inflates it by about 1.6 at 1.39 ms on
-  // a thigh's 0.011 kg m^2, docs/plant.md). The servo torques of the step are corrected to those of the new velocities.
+  // kd of each servo whose torque is not saturated (a clipped torque has no velocity term). Stable at any kd; at a
+  // coarse step it damps the light modes a little less than kd would, where the explicit step damps them more (by
+  // about 1.6 on a thigh's 0.011 kg m^2 at 1.39 ms, docs/plant.md); both converge to kd's motion. The base's rows
+  // are held at du = 0 while it is locked. The servo torques of the step become those of the new velocities.
   void implicit_servo_damping() {
     const Vector& u = state.getU();
     const Vector& qv = state.getQ();
@@ -207,30 +204,31 @@ struct Plant::Impl {
       any = true;
     }
     if (!any) return;
-    free_u.clear();
-    for (int i = 0; i < mass.nrow(); ++i)
-      if (!(held && i >= root_u - u0 && i < root_u - u0 + 6)) free_u.push_back(i);
     model->matter.calcM(state, mass);
-    const int n = static_cast<int>(free_u.size());
+    const int n = mass.nrow();
+    auto locked = [&](int i) { return held && i >= root_u - u0 && i < root_u - u0 + 6; };
     for (int r = 0; r < n; ++r) {
       double acc = 0;
       for (int c = 0; c < n; ++c) {
-        const double m_rc = mass(free_u[r], free_u[c]);
-        A(r, c) = m_rc;
-        acc += m_rc * (u_new[u0 + free_u[c]] - u[u0 + free_u[c]]);
+        A(r, c) = locked(r) || locked(c) ? (r == c ? 1.0 : 0.0) : mass(r, c);
+        acc += A(r, c) * (u_new[u0 + c] - u[u0 + c]);
       }
-      A(r, r) += damp[static_cast<std::size_t>(free_u[r])];
-      b(r) = acc;
+      A(r, r) += damp[static_cast<std::size_t>(r)];
+      b(r) = locked(r) ? 0.0 : acc;
     }
-    const Eigen::VectorXd du = A.topLeftCorner(n, n).ldlt().solve(b.head(n));
-    for (int r = 0; r < n; ++r) u_new[u0 + free_u[r]] = u[u0 + free_u[r]] + du(r);
+    ldlt.compute(A);  // the same size every step: no allocation
+    du = ldlt.solve(b);
+    for (int r = 0; r < n; ++r) u_new[u0 + r] = u[u0 + r] + du(r);
     for (std::size_t k = 0; k < force->servos.size(); ++k) {
       const Servo& s = force->servos[k];
-      const double d = damp[static_cast<std::size_t>(s.u - u0)];
-      if (d > 0) force->servo_tau[k] -= s.kd * (u_new[s.u] - u[s.u]);
+      if (damp[static_cast<std::size_t>(s.u - u0)] > 0) force->servo_tau[k] -= s.kd * (u_new[s.u] - u[s.u]);
     }
   }
 
+  // One physics step of fixed-step semi-explicit (symplectic) Euler:
+  //   u(n+1) = u(n) + h udot(q(n), u(n));   q(n+1) = q(n) + h N(q(n)) u(n+1);  quaternion renormalised.
+  // The same scheme as Simbody's SemiExplicitEulerIntegrator, without its per-step bookkeeping; the locked base
+  // (held phase) has udot = 0 and u = 0, so it stays put.
   void physics_step(double t_next) {
     MultibodySystem& sys = model->system;
     sys.realize(state, Stage::Acceleration);
@@ -409,8 +407,9 @@ Plant::Plant(const std::string& urdf_path, const PlantParams& params, const Terr
     m.mass.resize(nu, nu);
     m.A.resize(nu, nu);
     m.b.resize(nu);
+    m.du.resize(nu);
+    m.ldlt = Eigen::LDLT<Eigen::MatrixXd>(nu);
     m.damp.assign(static_cast<std::size_t>(nu), 0.0);
-    m.free_u.reserve(static_cast<std::size_t>(nu));
   }
   m.qdot.resize(m.state.getNQ());
   m.rng.seed(static_cast<std::uint64_t>(params.noise_seed));
