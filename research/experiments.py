@@ -30,7 +30,7 @@ The physics step (--only steps; sweeps/experiments_steps.yaml and experiments_st
 first 6 seeds) and the imposed open-loop walk (the first 3) at 12, 24, 48 and 96 substeps; OUT_DIR/steps.png.
 What sets the time to settle from in phase (--only split; sweeps/experiments_split.yaml): flat_tegotae_steady.yaml
 with one change per case (reflex gains, the learner's slow rate, sensor noise, the moment of the drop), the analysis's
-convergence and when the left and right CPGs part.
+convergence and when the left and right CPGs part; OUT_DIR/split.png.
 Which part of the plant depends on the step (--only contact; sweeps/experiments_contact.yaml): the imposed walk (the
 first 4 seeds) at 12, 48 and 96 substeps with the servo damping integrated implicitly, the contact's normal damping,
 its tangential damping or its friction changed: the breaks of each stance (at the touchdown, later).
@@ -393,19 +393,48 @@ def telemetry_columns(run_dir, names):
     return cols, drop
 
 
-def left_right_split(run_dir, threshold=0.1):
-    """Seconds after the drop at which a left CPG first parts from its right one by more than `threshold` cycle
-    (LF from RF or LH from RH, their phases atan2(o2, o1) from telemetry), None if they never do."""
+def left_right_phases(run_dir):
+    """Per tick after the drop: (seconds after it, LF's CPG phase less RF's, LH's less RH's), in cycles within
+    [-0.5, 0.5), the phases atan2(o2, o1) from telemetry."""
     names = ["t"] + [f"{L}_{o}" for L in LEGS for o in ("o1", "o2")]
     c, drop = telemetry_columns(run_dir, names)
+    out = []
     for i, t in enumerate(c["t"]):
         if t <= drop:
             continue
+        rel = []
         for a, b in (("LF", "RF"), ("LH", "RH")):
             d = math.atan2(c[f"{a}_o2"][i], c[f"{a}_o1"][i]) - math.atan2(c[f"{b}_o2"][i], c[f"{b}_o1"][i])
-            if abs(math.atan2(math.sin(d), math.cos(d))) / (2 * math.pi) > threshold:
-                return t - drop
-    return None
+            rel.append(math.atan2(math.sin(d), math.cos(d)) / (2 * math.pi))
+        out.append((t - drop, *rel))
+    return out
+
+
+def left_right_split(phases, threshold=0.1):
+    """Seconds after the drop at which a left CPG first parts from its right one by more than `threshold` cycle
+    (left_right_phases), None if they never do."""
+    return next((t for t, fore, hind in phases if max(abs(fore), abs(hind)) > threshold), None)
+
+
+def split_figure(runs, path, until=12.0):
+    """One panel per case (label: its runs' left_right_phases): each seed's |LF - RF| CPG phase (0 in phase, 0.5 in
+    anti-phase) over the first `until` s after the drop."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, len(runs), figsize=(5.5 * len(runs), 3.4), sharey=True, squeeze=False)
+    for ax, (label, seeds) in zip(axes[0], runs.items()):
+        for phases in seeds:
+            pts = [(t, abs(fore)) for t, fore, _ in phases if t <= until]
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], lw=0.7, alpha=0.8)
+        ax.axhspan(0, 0.1, color="0.9", zorder=0)
+        ax.set_title(label)
+        ax.set_xlabel("s after the drop")
+        ax.set_ylim(0, 0.5)
+    axes[0][0].set_ylabel("|LF - RF| CPG phase (cycle)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def split_study(out, seeds, orch, workers):
@@ -415,16 +444,23 @@ def split_study(out, seeds, orch, workers):
     md = ["## The time to settle from in phase (sweeps/experiments_split.yaml, scenarios/flat_tegotae_steady.yaml)",
           "", "| change | settled | within 10 s | fell | median t_conv (s) | left and right part after (s): median "
           "(range) |", "|---|---|---|---|---|---|"]
+    figure = {}
     for case in dict.fromkeys(r["label"] for r in rows):
         rs = [r for r in rows if r["label"] == case]
         t = sorted(num(r["t_conv"]) for r in rs if yes(r["conv"]) and num(r["t_conv"]) is not None)
-        split = sorted(x for x in (left_right_split(r["run_dir"]) for r in rs) if x is not None)
+        phases = [left_right_phases(r["run_dir"]) for r in rs]
+        if case in ("as is", "pitch reflex 0"):
+            figure[case] = phases
+        split = sorted(x for x in (left_right_split(p) for p in phases) if x is not None)
         part = (f"{split[len(split) // 2]:.1f} ({split[0]:.1f}-{split[-1]:.1f})" if split else "-") + \
             (f", {len(rs) - len(split)} never" if len(split) < len(rs) else "")
         md.append(f"| {case} | {len(t)}/{len(rs)} | {sum(x <= 10 for x in t)}/{len(rs)} | "
                   f"{sum(yes(r['fell']) for r in rs)}/{len(rs)} | {f(t[len(t) // 2], '{:.1f}') if t else '-'} | "
                   f"{part} |")
-    return md + [""]
+    split_figure(figure, os.path.join(out, "split.png"))
+    return md + ["", f"`{os.path.join(out, 'split.png')}`: |LF - RF| CPG phase after the drop (0 in phase, 0.5 in "
+                 "anti-phase), as is and without the pitch reflex, each seed a line; the band is the 0.1 cycle of the "
+                 "split.", ""]
 
 
 def contact_breaks(run_dir, after=10.0, gap=0.12, early=0.1):
