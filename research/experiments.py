@@ -50,7 +50,7 @@ import yaml
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(REPO, "tools"))
-from telemetry import LEGS  # noqa: E402  (the project's one leg order)
+from telemetry import LEGS, read_telemetry  # noqa: E402  (the project's one leg order and telemetry reader)
 PY = "/usr/bin/python3"
 
 
@@ -201,12 +201,17 @@ def stage_table(rows):
     return md
 
 
+def drop_time(run_dir):
+    """The run's drop: its hold_until (the run's scenario.yaml)."""
+    with open(os.path.join(run_dir, "scenario.yaml")) as fh:
+        return float(yaml.safe_load(fh)["hold_until"])
+
+
 def window_stds(run_dir, window=5.0, min_samples=3):
     """Per RF stride of gait_phases.csv after the drop + window: (time after the drop, the largest circular std of
     RH, LF and LH over the window ending there), as the analysis's stable window (docs/analysis.md); None where a
-    leg has fewer than min_samples phases in it. The drop is the run's hold_until (its scenario.yaml)."""
-    with open(os.path.join(run_dir, "scenario.yaml")) as fh:
-        drop = float(yaml.safe_load(fh)["hold_until"])
+    leg has fewer than min_samples phases in it."""
+    drop = drop_time(run_dir)
     with open(os.path.join(run_dir, "gait_phases.csv"), newline="") as fh:
         rows = [(float(r["t_rf_onset"]), {L: num(r[L]) for L in ("RH", "LF", "LH")}) for r in csv.DictReader(fh)]
     out = []
@@ -382,15 +387,8 @@ def step_study(out, seeds, orch, workers):
 
 
 def telemetry_columns(run_dir, names):
-    """The run's telemetry.csv as {column: [float]} for these columns, and the drop time (its scenario.yaml)."""
-    with open(os.path.join(run_dir, "scenario.yaml")) as fh:
-        drop = float(yaml.safe_load(fh)["hold_until"])
-    cols = {n: [] for n in names}
-    with open(os.path.join(run_dir, "telemetry.csv"), newline="") as fh:
-        for r in csv.DictReader(fh):
-            for n in names:
-                cols[n].append(float(r[n]))
-    return cols, drop
+    """These columns of the run's telemetry.csv (tools/telemetry.py's reader), and its drop time."""
+    return read_telemetry(os.path.join(run_dir, "telemetry.csv"), required=names, columns=names), drop_time(run_dir)
 
 
 def left_right_phases(run_dir):
