@@ -49,11 +49,14 @@ struct Sphere {
   bool trunk;   // on the floating base
 };
 
+// The servo's PD law before its limits.
+double servo_pd(const Servo& s, double q, double qd) { return s.kp * (s.set - q) - s.kd * qd; }
+
 // Servo torque: tau = kp (q_set - q) - kd qd, clipped to the effort limit; at the velocity limit the motor
 // gives no torque that would speed the joint up further (a flat-then-zero torque-speed curve).
 double servo_torque(const Servo& s, double q, double qd) {
   if (!s.enabled) return 0;
-  double tau = s.kp * (s.set - q) - s.kd * qd;
+  double tau = servo_pd(s, q, qd);
   if (s.effort > 0) tau = std::clamp(tau, -s.effort, s.effort);
   if (s.vmax > 0 && std::abs(qd) >= s.vmax && tau * qd > 0) tau = 0;
   return tau;
@@ -197,9 +200,7 @@ struct Plant::Impl {
     bool any = false;
     for (const Servo& s : force->servos) {
       if (!s.enabled || s.kd <= 0) continue;
-      const double raw = s.kp * (s.set - qv[s.q]) - s.kd * u[s.u];
-      if (s.effort > 0 && std::abs(raw) >= s.effort) continue;
-      if (s.vmax > 0 && std::abs(u[s.u]) >= s.vmax && raw * u[s.u] > 0) continue;
+      if (servo_torque(s, qv[s.q], u[s.u]) != servo_pd(s, qv[s.q], u[s.u])) continue;  // at a limit: no kd term
       damp[static_cast<std::size_t>(s.u - u0)] = h * s.kd;
       any = true;
     }
