@@ -69,6 +69,29 @@ bool walks_the_papers_walk(const Json& summary) {
          c.at("rh_follows_rf").as_bool() && c.at("lh_follows_lf").as_bool();
 }
 
+// Seeds 1-6 of `scenario` (in-process, with `sets` on top): `walked` counts those in the paper's walk; each run must
+// complete and no seed may fall. (A void function, so that a failed run stops the test as ASSERT does.)
+void seeds_in_the_papers_walk(const std::string& scenario, const std::string& tag, const std::vector<std::string>& sets,
+                              int* walked) {
+  *walked = 0;
+  for (int seed = 1; seed <= 6; ++seed) {
+    const std::string dir = fresh_dir(tag + "_" + std::to_string(seed));
+    std::vector<std::string> all = {"seed=" + std::to_string(seed), "plant.noise.seed=" + std::to_string(seed)};
+    all.insert(all.end(), sets.begin(), sets.end());
+    auto argv = orchestrator_run("inprocess", dir, test_domain(), all);
+    argv.at(2) = kSrc + "/scenarios/" + scenario;
+    std::string log;
+    ASSERT_EQ(run(argv, &log), 0) << log;
+    const Json s = Json::parse(slurp(dir + "/summary.json"));
+    EXPECT_FALSE(s.at("stability").at("fell").as_bool()) << tag << ", seed " << seed;
+    const bool walk = walks_the_papers_walk(s);
+    const Json& p = s.at("gait").at("phase_differences");
+    std::cout << tag << ", seed " << seed << ": " << (walk ? "the paper's walk" : "not the paper's walk")
+              << ", RH after RF " << p.at("RH_after_RF").as_number() << ", LF-RF " << p.at("LF_RF").as_number() << "\n";
+    *walked += walk;
+  }
+}
+
 // Owaki's Tegotae rule in place of Eq. 1 (scenarios/flat_tegotae.yaml, docs/experiments.md): from the same in-phase
 // start each leg's own load organises the legs into the paper's walk. Measured on seeds 1-10: 9 of 10 converged
 // within the 20 s, each hind leg 0.41-0.45 cycle after its fore leg and left and right 0.46-0.52 apart, none fell;
@@ -76,21 +99,8 @@ bool walks_the_papers_walk(const Json& summary) {
 // self-organisation fails here.
 TEST(SelfOrganisation, OwakisRuleOrganisesThePapersWalkFromInPhaseOverSixSeeds) {
   int walked = 0;
-  for (int seed = 1; seed <= 6; ++seed) {
-    const std::string dir = fresh_dir("tegotae_" + std::to_string(seed));
-    auto argv = orchestrator_run("inprocess", dir, test_domain(),
-                                 {"seed=" + std::to_string(seed), "plant.noise.seed=" + std::to_string(seed)});
-    argv.at(2) = kSrc + "/scenarios/flat_tegotae.yaml";
-    std::string log;
-    ASSERT_EQ(run(argv, &log), 0) << log;
-    const Json s = Json::parse(slurp(dir + "/summary.json"));
-    EXPECT_FALSE(s.at("stability").at("fell").as_bool()) << "seed " << seed;
-    const bool walk = walks_the_papers_walk(s);
-    const Json& p = s.at("gait").at("phase_differences");
-    std::cout << "seed " << seed << ": " << (walk ? "the paper's walk" : "not the paper's walk") << ", RH after RF "
-              << p.at("RH_after_RF").as_number() << ", LF-RF " << p.at("LF_RF").as_number() << "\n";
-    walked += walk;
-  }
+  seeds_in_the_papers_walk("flat_tegotae.yaml", "tegotae", {}, &walked);
+  if (HasFatalFailure()) return;
   EXPECT_GE(walked, 5);
 }
 
@@ -101,18 +111,9 @@ TEST(SelfOrganisation, OwakisRuleOrganisesThePapersWalkFromInPhaseOverSixSeeds) 
 TEST(SelfOrganisation, TheSteadierSettingsOrganiseThePapersWalkAtBothPhysicsSteps) {
   for (const int substeps : {12, 24}) {
     int walked = 0;
-    for (int seed = 1; seed <= 6; ++seed) {
-      const std::string dir = fresh_dir("steady_" + std::to_string(substeps) + "_" + std::to_string(seed));
-      auto argv = orchestrator_run("inprocess", dir, test_domain(),
-                                   {"seed=" + std::to_string(seed), "plant.noise.seed=" + std::to_string(seed),
-                                    "plant.substeps=" + std::to_string(substeps)});
-      argv.at(2) = kSrc + "/scenarios/flat_tegotae_steady.yaml";
-      std::string log;
-      ASSERT_EQ(run(argv, &log), 0) << log;
-      const Json s = Json::parse(slurp(dir + "/summary.json"));
-      EXPECT_FALSE(s.at("stability").at("fell").as_bool()) << "substeps " << substeps << ", seed " << seed;
-      walked += walks_the_papers_walk(s);
-    }
+    seeds_in_the_papers_walk("flat_tegotae_steady.yaml", "steady_" + std::to_string(substeps),
+                             {"plant.substeps=" + std::to_string(substeps)}, &walked);
+    if (HasFatalFailure()) return;
     EXPECT_GE(walked, 5) << "substeps " << substeps;
   }
 }
