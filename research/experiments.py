@@ -113,6 +113,23 @@ def yes(v):
     return str(v) == "True"
 
 
+def mean(values):
+    return sum(values) / len(values) if values else None
+
+
+def worst_pieces(r):
+    """The largest stance pieces per stride over the legs of a results.csv row."""
+    return max(num(r.get(f"gait.stance_pieces_per_stride.{L}")) or 0 for L in LEGS)
+
+
+def pyplot():
+    """matplotlib's pyplot, drawing to files only."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
 def per_seed_table(rows, label_col=None):
     head = ["seed", "gait", "converged (s after drop)", "RH / LF / LH (cycle)", "phase std max", "duty RF/RH/LF/LH",
             "clearance mm", "stride s (RF)", "speed m/s", "gamma RF/RH/LF/LH", "fell"]
@@ -234,9 +251,7 @@ def window_stds(run_dir, window=5.0, min_samples=3):
 
 def window_std_figure(groups, path):
     """One panel per group (label: rows with run_dir): each seed's window_stds against time, the 0.05 limit."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     cols = min(2, len(groups))
     rows_n = (len(groups) + cols - 1) // cols
     fig, axes = plt.subplots(rows_n, cols, figsize=(6 * cols, 3.4 * rows_n), sharex=True, sharey=True, squeeze=False)
@@ -334,8 +349,6 @@ def step_study(out, seeds, orch, workers):
     a table and OUT/steps.png (the walk's window std and both walks' stance pieces against the step)."""
     walk = sweep(out, "steps", seeds, orch, workers)
     imposed = sweep(out, "steps_imposed", seeds[:3], orch, workers)
-    pieces = lambda r: max(num(r.get(f"gait.stance_pieces_per_stride.{L}")) or 0 for L in LEGS)  # noqa: E731
-    mean = lambda v: sum(v) / len(v) if v else None  # noqa: E731
     md = ["## The physics step (sweeps/experiments_steps.yaml, experiments_steps_imposed.yaml)", "",
           "| substeps (step ms) | Owaki's walk: converged / fell | its 5 s windows' largest phase std, median "
           "(90th percentile), from 15 s after the drop | its stance pieces per stride (largest leg, mean) | "
@@ -347,9 +360,9 @@ def step_study(out, seeds, orch, workers):
         up = [r for r in rows if not yes(r["fell"])]
         stds = sorted(v for r in up for t, v in window_stds(r["run_dir"]) if t > 15 and v is not None)
         med, p90 = (stds[len(stds) // 2], stds[int(0.9 * len(stds))]) if stds else (None, None)
-        pc = [pieces(r) for r in up]
+        pc = [worst_pieces(r) for r in up]
         imp = [r for r in imposed if r["label"] == f"substeps={n}"]
-        ipc = [pieces(r) for r in imp]
+        ipc = [worst_pieces(r) for r in imp]
         isp = [num(r["speed"]) for r in imp if num(r["speed"]) is not None]
         figs["median"].append(med)
         figs["p90"].append(p90)
@@ -358,10 +371,8 @@ def step_study(out, seeds, orch, workers):
         md.append(f"| {n} ({1000 / 60 / int(n):.2f}) | {sum(yes(r['conv']) for r in rows)}/{len(rows)} / "
                   f"{len(rows) - len(up)}/{len(rows)} | {f(med, '{:.3f}')} ({f(p90, '{:.3f}')}) | "
                   f"{f(mean(pc))} | {f(mean(ipc))} | {f(mean(isp), '{:.3f}')} |")
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import matplotlib.ticker  # noqa: F401  (matplotlib.ticker.NullFormatter below)
+    plt = pyplot()
+    import matplotlib.ticker
     x = [1000 / 60 / int(n) for n in STEPS]
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 3.6))
     a1.plot(x, figs["median"], "o-", label="median")
@@ -417,9 +428,7 @@ def left_right_split(phases, threshold=0.1):
 def split_figure(runs, path, until=12.0):
     """One panel per case (label: its runs' left_right_phases): each seed's |LF - RF| CPG phase (0 in phase, 0.5 in
     anti-phase) over the first `until` s after the drop."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     fig, axes = plt.subplots(1, len(runs), figsize=(5.5 * len(runs), 3.4), sharey=True, squeeze=False)
     for ax, (label, seeds) in zip(axes[0], runs.items()):
         for phases in seeds:
@@ -495,9 +504,7 @@ def contact_study(out, seeds, orch, workers):
     """The imposed walk at 12-96 substeps with one part of the contact or servo model changed
     (sweeps/experiments_contact.yaml): the breaks of its stances, its stance pieces, phase spread and speed."""
     rows = sweep(out, "contact", seeds, orch, workers)
-    pieces = lambda r: max(num(r.get(f"gait.stance_pieces_per_stride.{L}")) or 0 for L in LEGS)  # noqa: E731
     spread = lambda r: max(num(r[f"sd_{L}"]) or 0 for L in ("RH", "LF", "LH"))  # noqa: E731
-    mean = lambda v: sum(v) / len(v) if v else None  # noqa: E731
     md = ["## The plant's step and the contact (sweeps/experiments_contact.yaml, scenarios/walk_imposed.yaml)", "",
           "| change | substeps | breaks per stance: at touchdown / later | stance pieces per stride (largest leg) | "
           "footfall phase std (largest) | speed m/s | RF stride s |", "|---|---|---|---|---|---|---|"]
@@ -507,7 +514,7 @@ def contact_study(out, seeds, orch, workers):
         b = [contact_breaks(r["run_dir"]) for r in rs]
         st = sum(x[0] for x in b) or 1
         md.append(f"| {change} | {n} | {sum(x[1] for x in b) / st:.3f} / {sum(x[2] for x in b) / st:.3f} | "
-                  f"{f(mean([pieces(r) for r in rs]))} | {f(mean([spread(r) for r in rs]), '{:.3f}')} | "
+                  f"{f(mean([worst_pieces(r) for r in rs]))} | {f(mean([spread(r) for r in rs]), '{:.3f}')} | "
                   f"{f(mean([num(r['speed']) for r in rs if num(r['speed']) is not None]), '{:.3f}')} | "
                   f"{f(mean([num(r['stride_RF']) for r in rs if num(r['stride_RF']) is not None]), '{:.3f}')} |")
     return md + [""]
